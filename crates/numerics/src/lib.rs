@@ -1,5 +1,7 @@
 //! Numerical building blocks shared by the trackride crates.
 //!
+//! - [`lanes`]: four `f64` lanes computed together, which the compiler turns into vector
+//!   instructions (bit-identical to scalar code on every machine).
 //! - [`ode`]: fixed-step integrators for small, fixed-size state vectors (no allocation per step).
 //! - [`sos`]: second-order-section (biquad) digital filters, run sample by sample.
 //! - [`spectrum`]: Welch power spectral density estimates.
@@ -9,6 +11,7 @@
 //! no adaptive step-size control and no implicit solver for stiff systems; use a dedicated library
 //! (e.g. `diffsol`) when you need those.
 
+pub mod lanes;
 pub mod ode;
 pub mod sos;
 pub mod spectrum;

@@ -14,7 +14,9 @@
 //! the accelerations at the start of the step, then positions from the new velocities, the
 //! attitude by the exact exponential of ω·dt. Arm angles are tracked incrementally (Newton on the
 //! arm constraint from the previous angle, no trigonometry), and loads are averaged over each step
-//! so impulses are exact. [`Integrator::Rk4`] (four evaluations, exact arm geometry) is the
+//! so impulses are exact. The road wheels' share of an evaluation runs lane-wise on all wheels at
+//! once (`running_gear::road_wheels`), 4-wide where the processor has AVX, with the same bits as
+//! 2-wide. [`Integrator::Rk4`] (four evaluations, exact arm geometry) is the
 //! reference of the step-size study (docs/step-size-study.md).
 
 use nalgebra::{Matrix3, Quaternion, SVector, Vector3};
@@ -25,6 +27,7 @@ use crate::hull::{euler_zyx, inertia_matrix, quaternion_from_euler, rotate_by_bo
 use crate::loads::{self, Pulse};
 use crate::manoeuvre::{Event, Manoeuvre, Path, SPEED_COMMAND_TIME_CONSTANT};
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE};
+use crate::running_gear::road_wheels::{ArmPass, HullPose, LaneSums, RoadWheels};
 use crate::running_gear::{RoadWheelStationParams, TrackParams};
 
 /// Most road wheels (both sides).
@@ -44,7 +47,8 @@ pub const HEADING_GAIN: f64 = 4.0;
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
-    /// Semi-implicit Euler: one force evaluation per step (the default, ≥ 2000× real time).
+    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 1300× real time on the
+    /// default scenario, docs/vehicle-model.md "Performance").
     #[default]
     SemiImplicitEuler,
     /// Classic Runge-Kutta 4 with exact arm geometry: four evaluations per step, the reference.
@@ -181,6 +185,11 @@ pub(crate) struct Rates {
     pub ground_total: Vector3<f64>,
     /// N, driving force along the track.
     pub traction: f64,
+    /// The road-wheel passes' intermediate results (kept here so an evaluation does not clear
+    /// fresh arrays on the stack; every entry read is written first).
+    wheel_pass: ArmPass,
+    ground_z: [f64; MAX_WHEELS],
+    ground_slope: [f64; MAX_WHEELS],
 }
 
 impl Default for Rates {
@@ -196,6 +205,14 @@ impl Default for Rates {
             ground_force: [0.0; MAX_WHEELS],
             ground_total: Vector3::zeros(),
             traction: 0.0,
+            wheel_pass: ArmPass {
+                rw_x: [0.0; MAX_WHEELS],
+                rw_y: [0.0; MAX_WHEELS],
+                s_wheel: [0.0; MAX_WHEELS],
+                on_wheel: [0.0; MAX_WHEELS],
+            },
+            ground_z: [0.0; MAX_WHEELS],
+            ground_slope: [0.0; MAX_WHEELS],
         }
     }
 }
@@ -208,10 +225,6 @@ pub(crate) struct WheelConst {
     pub pivot: Vector3<f64>,
     /// rad, arm angle at which the torsion bar is untwisted.
     pub theta_free: f64,
-    /// 1/kg.
-    pub inv_unsprung_mass: f64,
-    /// 1/m.
-    pub inv_arm_length: f64,
     /// Index into [`Model::bridged`] of this wheel's precomputed footprint ground, if its
     /// footprint length allows one.
     pub bridged: Option<usize>,
@@ -273,6 +286,23 @@ struct ContactSums {
 }
 
 impl ContactSums {
+    /// The road wheels' sums, folded from their lanes.
+    #[inline]
+    fn from_lanes(l: &LaneSums) -> Self {
+        let t = LaneSums::total;
+        let v = |p: &[numerics::lanes::F64x4; 3]| Vector3::new(t(p[0]), t(p[1]), t(p[2]));
+        ContactSums {
+            normal: t(l.normal),
+            traction_weight: t(l.traction_weight),
+            traction_rise: t(l.traction_rise),
+            traction_point: v(&l.traction_point),
+            traction_rise_point: (t(l.traction_rise_point.0), t(l.traction_rise_point.1)),
+            slope_load: t(l.slope_load),
+            slope_load_point: v(&l.slope_load_point),
+            load_point: v(&l.load_point),
+        }
+    }
+
     #[inline]
     fn add(&mut self, normal: f64, slope: f64, point: Vector3<f64>) {
         let a = normal / (1.0 + slope * slope).sqrt();
@@ -312,6 +342,10 @@ impl ContactSums {
 #[derive(Debug, Clone)]
 pub(crate) struct Model {
     pub wheels: Vec<WheelConst>,
+    /// The same road wheels in lane layout, for the force passes.
+    road_wheels: RoadWheels,
+    /// Whether the processor runs the road-wheel passes 4-wide (AVX; same bits as 2-wide).
+    wide_lanes: bool,
     hull_wheels: [HullWheel; HULL_WHEELS],
     pub hull_mass: f64,
     pub horizontal_mass: f64,
@@ -343,15 +377,15 @@ fn heading(r: &Matrix3<f64>) -> (f64, f64) {
     (hx / n, hy / n)
 }
 
-/// asin(x): Maclaurin series through x⁹ where its remainder (< 63/2816·x¹¹) is below 1e-16,
-/// the library call beyond.
-#[inline]
-fn small_asin(x: f64) -> f64 {
-    if x.abs() < 0.05 {
-        let x2 = x * x;
-        x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0)))))
-    } else {
-        x.asin()
+/// Whether this processor runs the road-wheel lanes 4-wide.
+fn wide_lanes_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -385,8 +419,6 @@ impl Model {
                     left,
                     pivot: Vector3::new(st.pivot_x + dx, y, st.pivot_z) - com,
                     theta_free: st.static_arm_angle,
-                    inv_unsprung_mass: 1.0 / st.unsprung_mass,
-                    inv_arm_length: 1.0 / st.arm_length,
                     bridged: None,
                 });
             }
@@ -484,8 +516,12 @@ impl Model {
             });
         }
         let bridged = bridged.into_iter().map(|(_, g)| g).collect();
+        let road_wheels =
+            RoadWheels::new(&wheels.iter().map(|w| (w.station, w.pivot, w.theta_free)).collect::<Vec<_>>());
         Ok(Model {
             wheels,
+            road_wheels,
+            wide_lanes: wide_lanes_available(),
             hull_wheels,
             hull_mass,
             horizontal_mass: hull_mass + unsprung,
@@ -521,12 +557,77 @@ impl Model {
     /// Ground elevation (m) and slope (1) under road wheel `wc` at path distance `s`: the
     /// terrain's mean over the wheel's footprint (track bridging, see `track_contact`), from its
     /// precomputed [`terrain::BridgedGround`] where there is one.
-    #[inline]
+    #[inline(always)]
     fn wheel_ground(&self, wc: &WheelConst, s: f64) -> (f64, f64) {
-        match wc.bridged.and_then(|k| self.bridged[k].at(s)) {
-            Some(ground) => ground,
-            None => self.track(wc.left).footprint(s, wc.station.footprint_length),
+        if let Some(ground) = wc.bridged.and_then(|k| self.bridged[k].at(s)) {
+            return ground;
         }
+        self.footprint_ground(wc, s)
+    }
+
+    /// [`Self::wheel_ground`] from two look-ups in the profile's running integral, out of line
+    /// so that the one-look-up form inlines into the wheel loop.
+    #[inline(never)]
+    fn footprint_ground(&self, wc: &WheelConst, s: f64) -> (f64, f64) {
+        self.track(wc.left).footprint(s, wc.station.footprint_length)
+    }
+
+    /// The road wheels' share of an evaluation: arm angles (into `arms`), wheel accelerations,
+    /// suspension and pad forces (into `out`), and their sums on the hull.
+    #[inline]
+    fn road_wheel_forces(&self, hull: &HullPose, st: &State, arms: &mut Arms, out: &mut Rates) -> LaneSums {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide_lanes {
+            // SAFETY: `wide_lanes` is set only where the processor reports AVX
+            return unsafe { self.road_wheel_forces_avx(hull, st, arms, out) };
+        }
+        self.road_wheel_forces_lanes(hull, st, arms, out)
+    }
+
+    /// [`Self::road_wheel_forces_lanes`] compiled for AVX: four lanes to an instruction instead of
+    /// two, the same operations and so the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn road_wheel_forces_avx(
+        &self,
+        hull: &HullPose,
+        st: &State,
+        arms: &mut Arms,
+        out: &mut Rates,
+    ) -> LaneSums {
+        self.road_wheel_forces_lanes(hull, st, arms, out)
+    }
+
+    #[inline(always)]
+    fn road_wheel_forces_lanes(
+        &self,
+        hull: &HullPose,
+        st: &State,
+        arms: &mut Arms,
+        out: &mut Rates,
+    ) -> LaneSums {
+        let rw = &self.road_wheels;
+        let pass = &mut out.wheel_pass;
+        rw.arm_pass(hull, &st.wheel_z, &st.wheel_vz, arms, pass);
+        // the look-ups are gathers: scalar
+        for (i, wc) in self.wheels.iter().enumerate().take(MAX_WHEELS) {
+            (out.ground_z[i], out.ground_slope[i]) = self.wheel_ground(wc, pass.s_wheel[i]);
+        }
+        let sums = rw.contact_pass(
+            hull,
+            &self.track,
+            &st.wheel_z,
+            &st.wheel_vz,
+            &out.ground_z,
+            &out.ground_slope,
+            &out.wheel_pass,
+            &mut out.wheel_az,
+            &mut out.ground_force,
+        );
+        for (susp, on_wheel) in out.susp_force.iter_mut().zip(&out.wheel_pass.on_wheel) {
+            *susp = -on_wheel;
+        }
+        sums
     }
 
     /// Arm angles from the state by the exact inverse of the arm geometry (trigonometric).
@@ -572,80 +673,29 @@ impl Model {
         let (ex, ey) = heading(&r);
         let v_fwd = st.vel.x * ex + st.vel.y * ey;
         let v_lat = st.vel.y * ex - st.vel.x * ey;
-        let (r31, r32, r33) = (r[(2, 0)], r[(2, 1)], r[(2, 2)]);
+        let (r31, r33) = (r[(2, 0)], r[(2, 2)]);
         let inv_rho = 1.0 / (r31 * r31 + r33 * r33).sqrt();
-        let (cos_phi, sin_phi) = (r33 * inv_rho, r31 * inv_rho);
-        let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY);
-        let mut moment = Vector3::zeros();
-        let mut contacts = ContactSums::default();
+        let hull = HullPose {
+            r,
+            z: st.pos.z,
+            vz: st.vel.z,
+            wx: w.x,
+            wy: w.y,
+            inv_rho,
+            cos_phi: r33 * inv_rho,
+            sin_phi: r31 * inv_rho,
+            ex,
+            ey,
+            s: st.s,
+            v_fwd,
+        };
+        let wheel_sums = self.road_wheel_forces(&hull, st, arms, out);
+        let total = LaneSums::total;
+        let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + total(wheel_sums.hull_force_z));
+        let mut moment = Vector3::new(total(wheel_sums.hull_moment_x), total(wheel_sums.hull_moment_y), 0.0);
+        let mut contacts = ContactSums::from_lanes(&wheel_sums);
         let pad = &self.track;
 
-        // one length for every per-wheel array, so the loop indexes without bounds checks
-        let n = self.wheels.len().min(MAX_WHEELS);
-        let wheels = &self.wheels[..n];
-        let (wheel_z, wheel_vz) = (&st.wheel_z[..n], &st.wheel_vz[..n]);
-        let (theta_in, cos_in, sin_in) = (&mut arms.theta[..n], &mut arms.cos[..n], &mut arms.sin[..n]);
-        let (wheel_az, susp_force, ground_force) =
-            (&mut out.wheel_az[..n], &mut out.susp_force[..n], &mut out.ground_force[..n]);
-        // Three short passes instead of one long one: each wheel's work is a long dependent
-        // chain (arm solve, torque, ground, pad), and a short loop body lets the processor run
-        // several wheels' chains at once.
-        let mut rw_x = [0.0; MAX_WHEELS];
-        let mut rw_y = [0.0; MAX_WHEELS];
-        let mut on_wheel = [0.0; MAX_WHEELS];
-        let mut s_wheel = [0.0; MAX_WHEELS];
-        for i in 0..n {
-            let wc = &wheels[i];
-            let sp = &wc.station;
-            let l = sp.arm_length;
-            let p = wc.pivot;
-            // the wheel centre's height above the pivot fixes the arm angle
-            let h = wheel_z[i] - st.pos.z - (r31 * p.x + r32 * p.y + r33 * p.z);
-            let sin_u = (-h * wc.inv_arm_length * inv_rho).clamp(-1.0, 1.0);
-            let cos_u = (1.0 - sin_u * sin_u).sqrt();
-            let c = cos_u * cos_phi + sin_u * sin_phi;
-            let sn = sin_u * cos_phi - cos_u * sin_phi;
-            let theta = theta_in[i] + small_asin(sn * cos_in[i] - c * sin_in[i]);
-            theta_in[i] = theta;
-            cos_in[i] = c;
-            sin_in[i] = sn;
-            // wheel centre relative to the COM, world axes (z: wheel_z − pos.z)
-            let (ax, az) = (p.x - l * c, p.z - l * sn);
-            let (x, y) = (
-                r[(0, 0)] * ax + r[(0, 1)] * p.y + r[(0, 2)] * az,
-                r[(1, 0)] * ax + r[(1, 1)] * p.y + r[(1, 2)] * az,
-            );
-            rw_x[i] = x;
-            rw_y[i] = y;
-            s_wheel[i] = st.s + x * ex + y * ey;
-            // ∂z_w/∂θ = ℓ(r31 sin θ − r33 cos θ) = −ℓρ·cos(θ + φ)
-            let dtheta_dz = -wc.inv_arm_length * inv_rho / cos_u;
-            let hull_point_vz = st.vel.z + w.x * y - w.y * x;
-            let theta_dot = (wheel_vz[i] - hull_point_vz) * dtheta_dz;
-            let tau = sp.arm_torque(theta, theta_dot, wc.theta_free);
-            // vertical force of the suspension on the wheel; the hull gets its opposite at rw
-            on_wheel[i] = tau * dtheta_dz;
-        }
-        let mut ground = [(0.0, 0.0); MAX_WHEELS];
-        for i in 0..n {
-            ground[i] = self.wheel_ground(&wheels[i], s_wheel[i]);
-        }
-        for i in 0..n {
-            let sp = &wheels[i].station;
-            let (z_ground, sigma) = ground[i];
-            let rz = wheel_z[i] - st.pos.z;
-            force.z -= on_wheel[i];
-            moment.x -= rw_y[i] * on_wheel[i];
-            moment.y += rw_x[i] * on_wheel[i];
-            let penetration = sp.wheel_radius - (wheel_z[i] - z_ground);
-            let fc = pad.pad_force(penetration, sigma * v_fwd - wheel_vz[i]);
-            wheel_az[i] = (fc + on_wheel[i]) * wheels[i].inv_unsprung_mass - GRAVITY;
-            susp_force[i] = -on_wheel[i];
-            ground_force[i] = fc;
-            // unconditionally: a wheel in the air (fc = 0) adds exact zeros, and the branch would
-            // be data-dependent
-            contacts.add(fc, sigma, Vector3::new(rw_x[i], rw_y[i], rz - sp.wheel_radius));
-        }
         for hw in &self.hull_wheels {
             let rw = r * hw.point;
             if st.pos.z + rw.z - hw.radius > self.track(hw.left).max_elevation() {
@@ -1208,5 +1258,50 @@ mod tests {
             }
         }
         assert!(worst < 1e-12, "arm angle error {worst} rad");
+    }
+
+    fn rough_run(vehicle: VehicleParams, wide_lanes: bool) -> Simulation {
+        let n = 4000;
+        let z: Vec<f64> = (0..n)
+            .map(|i| 0.08 * (i as f64 * 0.05 * 1.7).sin() + 0.05 * (i as f64 * 0.05 * 4.3).cos())
+            .collect();
+        let track = terrain::TrackProfile::new(0.0, 0.05, z);
+        let ground = terrain::Profile { gauge: vehicle.track.gauge, left: track.clone(), right: track };
+        let mut sim = Simulation::new(vehicle, ground, Manoeuvre::constant(10.0), Vec::new(), 1e-3).unwrap();
+        sim.model.wide_lanes = wide_lanes;
+        sim
+    }
+
+    /// The road-wheel passes give the same bits 2-wide and 4-wide, so a run reproduces on a
+    /// processor without AVX. (Where the test machine has no AVX both runs take the 2-wide path.)
+    #[test]
+    fn narrow_and_wide_lanes_give_the_same_bits() {
+        for vehicle in [crate::presets::mbt(), crate::presets::m113()] {
+            let mut narrow = rough_run(vehicle.clone(), false);
+            let mut wide = rough_run(vehicle, wide_lanes_available());
+            for _ in 0..2000 {
+                narrow.step().unwrap();
+                wide.step().unwrap();
+            }
+            assert_eq!(narrow.state.as_vector().map(f64::to_bits), wide.state.as_vector().map(f64::to_bits));
+            assert_eq!(
+                narrow.rates.ground_force.map(f64::to_bits),
+                wide.rates.ground_force.map(f64::to_bits)
+            );
+        }
+    }
+
+    /// Lanes past the last road wheel (the m113 has 10 of 12 in three lane groups) carry no
+    /// force, even over rough ground with wheels hitting their stops.
+    #[test]
+    fn lanes_past_the_last_wheel_stay_empty() {
+        let mut sim = rough_run(crate::presets::m113(), wide_lanes_available());
+        let n = sim.wheel_count();
+        assert_eq!(n, 10);
+        for _ in 0..2000 {
+            sim.step().unwrap();
+            assert!(sim.rates.ground_force[n..].iter().chain(&sim.rates.susp_force[n..]).all(|&f| f == 0.0));
+        }
+        assert!(sim.rates.ground_force[..n].iter().any(|&f| f > 0.0));
     }
 }

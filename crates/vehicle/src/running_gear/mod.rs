@@ -4,6 +4,7 @@
 
 pub mod idler;
 pub mod road_wheel_station;
+pub(crate) mod road_wheels;
 pub mod track_contact;
 
 pub use idler::HullWheelParams;

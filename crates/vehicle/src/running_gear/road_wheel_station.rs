@@ -72,7 +72,7 @@ impl StopParams {
     }
 
     /// N, stop force at penetration `e` (m, > 0).
-    #[inline]
+    #[cfg(test)]
     fn force(&self, e: f64) -> f64 {
         e * (self.stiffness + self.progressive * e)
     }
@@ -153,7 +153,10 @@ impl RoadWheelStationParams {
 
     /// Generalised force on the arm angle θ (N·m; positive pushes the wheel down) from torsion
     /// bar, its damping, damper and stops, at arm rate `theta_dot` (rad/s).
-    #[inline]
+    ///
+    /// The scalar statement of the law; the simulation evaluates it lane-wise
+    /// (`running_gear::road_wheels`), and a test holds the two to the same bits.
+    #[cfg(test)]
     pub(crate) fn arm_torque(&self, theta: f64, theta_dot: f64, theta_free: f64) -> f64 {
         let l = self.arm_length;
         let travel = l * (self.static_arm_angle - theta);

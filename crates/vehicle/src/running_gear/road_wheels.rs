@@ -1,0 +1,371 @@
+//! Every road wheel of both tracks at once: the stations' constants in structure-of-arrays form,
+//! four wheels to a [`F64x4`] lane group, and the per-wheel force work of one evaluation (arm
+//! solve, torsion bar, damper, stops, pad, contact products) written lane-wise.
+//!
+//! Why: that work is ≈ 150 floating-point operations per wheel with no data-dependent branch,
+//! the bulk of a step; lane-wise it runs as 2-wide (SSE2) or, where the processor has it, 4-wide
+//! (AVX) vector instructions. Both give the same bits as the scalar laws in
+//! [`super::road_wheel_station`] and [`super::track_contact`], which stay the definitions (the
+//! `lanes_match_the_scalar_laws` test holds the two together).
+//!
+//! Lanes past the last wheel carry zero arm length, stiffness, radius and inverse mass, so they
+//! compute exact zeros and contribute nothing to the sums.
+
+use nalgebra::Matrix3;
+use numerics::lanes::{F64x4, LANES};
+
+use super::road_wheel_station::RoadWheelStationParams;
+use super::track_contact::TrackParams;
+use crate::params::GRAVITY;
+use crate::simulation::{Arms, MAX_WHEELS};
+
+/// Lane groups that hold [`MAX_WHEELS`].
+const GROUPS: usize = MAX_WHEELS / LANES;
+const _: () = assert!(GROUPS * LANES == MAX_WHEELS, "MAX_WHEELS must fill whole lane groups");
+
+/// |x| below which [`asin_series`] is exact to rounding (remainder < 63/2816·x¹¹ < 1e-16).
+pub(crate) const ASIN_SERIES_LIMIT: f64 = 0.05;
+
+/// asin(x) by its Maclaurin series through x⁹, for |x| < [`ASIN_SERIES_LIMIT`].
+#[inline(always)]
+fn asin_series(x: F64x4) -> F64x4 {
+    let x2 = x * x;
+    x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0)))))
+}
+
+/// Per-wheel constants, one array each, wheel `i` at index `i` (left track front to rear, then
+/// right), padded with zeros to [`MAX_WHEELS`].
+#[derive(Debug, Clone)]
+pub(crate) struct RoadWheels {
+    count: usize,
+    /// m, arm pivot relative to the COM, hull frame.
+    pivot_x: [f64; MAX_WHEELS],
+    pivot_y: [f64; MAX_WHEELS],
+    pivot_z: [f64; MAX_WHEELS],
+    arm_length: [f64; MAX_WHEELS],
+    inv_arm_length: [f64; MAX_WHEELS],
+    static_arm_angle: [f64; MAX_WHEELS],
+    /// rad, arm angle at which the torsion bar is untwisted.
+    theta_free: [f64; MAX_WHEELS],
+    torsion_stiffness: [f64; MAX_WHEELS],
+    torsion_damping: [f64; MAX_WHEELS],
+    bump_clearance: [f64; MAX_WHEELS],
+    bump_stiffness: [f64; MAX_WHEELS],
+    bump_progressive: [f64; MAX_WHEELS],
+    rebound_clearance: [f64; MAX_WHEELS],
+    rebound_stiffness: [f64; MAX_WHEELS],
+    rebound_progressive: [f64; MAX_WHEELS],
+    /// Damper coefficients; zero for a station without one, which then adds exact zeros.
+    damper_bump: [f64; MAX_WHEELS],
+    damper_rebound: [f64; MAX_WHEELS],
+    blow_off_velocity: [f64; MAX_WHEELS],
+    blow_off_ratio: [f64; MAX_WHEELS],
+    wheel_radius: [f64; MAX_WHEELS],
+    inv_unsprung_mass: [f64; MAX_WHEELS],
+}
+
+/// What the wheel passes need of the hull at this instant.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HullPose {
+    /// Rotation hull → world.
+    pub r: Matrix3<f64>,
+    /// m, m/s: COM height and vertical velocity.
+    pub z: f64,
+    pub vz: f64,
+    /// rad/s, world-frame angular velocity (x and y).
+    pub wx: f64,
+    pub wy: f64,
+    /// 1/ρ and (cos φ, sin φ) with ρ·(sin φ, cos φ) = (r31, r33), for the arm solve.
+    pub inv_rho: f64,
+    pub cos_phi: f64,
+    pub sin_phi: f64,
+    /// The heading (unit, world x and y), the path distance (m) and the forward speed (m/s).
+    pub ex: f64,
+    pub ey: f64,
+    pub s: f64,
+    pub v_fwd: f64,
+}
+
+/// The arm pass's results per wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ArmPass {
+    /// m, wheel centre relative to the COM, world x and y.
+    pub rw_x: [f64; MAX_WHEELS],
+    pub rw_y: [f64; MAX_WHEELS],
+    /// m, path distance under the wheel centre.
+    pub s_wheel: [f64; MAX_WHEELS],
+    /// N, vertical suspension force on the wheel (the hull gets its opposite at the wheel centre).
+    pub on_wheel: [f64; MAX_WHEELS],
+}
+
+/// Sums over the road wheels of the contact pass, lane by lane (folded in a fixed order by
+/// [`LaneSums::total`], so the result does not depend on the instruction set).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct LaneSums {
+    /// N, Σ of the suspension forces on the hull (vertical) and N·m, their moments about x, y.
+    pub hull_force_z: F64x4,
+    pub hull_moment_x: F64x4,
+    pub hull_moment_y: F64x4,
+    /// Σ n, Σ a, Σ aσ, Σ a·p (x, y, z), Σ aσ·p_y, Σ aσ·p_x, Σ σn, Σ σn·p, Σ n·p of
+    /// [`crate::simulation`]'s contact sums.
+    pub normal: F64x4,
+    pub traction_weight: F64x4,
+    pub traction_rise: F64x4,
+    pub traction_point: [F64x4; 3],
+    pub traction_rise_point: (F64x4, F64x4),
+    pub slope_load: F64x4,
+    pub slope_load_point: [F64x4; 3],
+    pub load_point: [F64x4; 3],
+}
+
+impl LaneSums {
+    /// The sum of the four lanes, always in the same order.
+    #[inline(always)]
+    pub fn total(x: F64x4) -> f64 {
+        let l = x.to_array();
+        (l[0] + l[1]) + (l[2] + l[3])
+    }
+}
+
+impl RoadWheels {
+    /// The lane layout of `stations` (wheel order) with their free arm angles.
+    pub fn new(stations: &[(RoadWheelStationParams, nalgebra::Vector3<f64>, f64)]) -> Self {
+        assert!(stations.len() <= MAX_WHEELS, "more road wheels than MAX_WHEELS");
+        let z = [0.0; MAX_WHEELS];
+        let mut w = RoadWheels {
+            count: stations.len(),
+            pivot_x: z,
+            pivot_y: z,
+            pivot_z: z,
+            arm_length: z,
+            inv_arm_length: z,
+            static_arm_angle: z,
+            theta_free: z,
+            torsion_stiffness: z,
+            torsion_damping: z,
+            bump_clearance: z,
+            bump_stiffness: z,
+            bump_progressive: z,
+            rebound_clearance: z,
+            rebound_stiffness: z,
+            rebound_progressive: z,
+            damper_bump: z,
+            damper_rebound: z,
+            // padding and stations without a damper: any positive value (their coefficients are 0)
+            blow_off_velocity: [1.0; MAX_WHEELS],
+            blow_off_ratio: z,
+            wheel_radius: z,
+            inv_unsprung_mass: z,
+        };
+        for (i, (s, pivot, theta_free)) in stations.iter().enumerate() {
+            w.pivot_x[i] = pivot.x;
+            w.pivot_y[i] = pivot.y;
+            w.pivot_z[i] = pivot.z;
+            w.arm_length[i] = s.arm_length;
+            w.inv_arm_length[i] = 1.0 / s.arm_length;
+            w.static_arm_angle[i] = s.static_arm_angle;
+            w.theta_free[i] = *theta_free;
+            w.torsion_stiffness[i] = s.torsion_stiffness;
+            w.torsion_damping[i] = s.torsion_damping;
+            w.bump_clearance[i] = s.bump_stop.clearance;
+            w.bump_stiffness[i] = s.bump_stop.stiffness;
+            w.bump_progressive[i] = s.bump_stop.progressive;
+            w.rebound_clearance[i] = s.rebound_stop.clearance;
+            w.rebound_stiffness[i] = s.rebound_stop.stiffness;
+            w.rebound_progressive[i] = s.rebound_stop.progressive;
+            if let Some(d) = &s.damper {
+                w.damper_bump[i] = d.bump;
+                w.damper_rebound[i] = d.rebound;
+                w.blow_off_velocity[i] = d.blow_off_velocity;
+                w.blow_off_ratio[i] = d.blow_off_ratio;
+            }
+            w.wheel_radius[i] = s.wheel_radius;
+            w.inv_unsprung_mass[i] = 1.0 / s.unsprung_mass;
+        }
+        w
+    }
+
+    /// Lane groups holding the wheels.
+    #[inline(always)]
+    fn groups(&self) -> usize {
+        self.count.div_ceil(LANES).min(GROUPS)
+    }
+
+    /// Generalised arm torque (N·m, positive pushes the wheel down) of lanes `at..at + 4`:
+    /// [`RoadWheelStationParams::arm_torque`] lane-wise, operation for operation.
+    #[inline(always)]
+    fn arm_torque(&self, at: usize, theta: F64x4, theta_dot: F64x4) -> F64x4 {
+        let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
+        let l = ld(&self.arm_length);
+        let travel = l * (ld(&self.static_arm_angle) - theta);
+        let travel_rate = -l * theta_dot;
+        let zero = F64x4::splat(0.0);
+        let into_bump = (travel - ld(&self.bump_clearance)).max(zero);
+        let into_rebound = (-travel - ld(&self.rebound_clearance)).max(zero);
+        let mut resisting = into_bump * (ld(&self.bump_stiffness) + ld(&self.bump_progressive) * into_bump)
+            - into_rebound * (ld(&self.rebound_stiffness) + ld(&self.rebound_progressive) * into_rebound);
+        let c = travel_rate.ge(zero).select(ld(&self.damper_bump), ld(&self.damper_rebound));
+        let v = travel_rate.abs();
+        let blow_off = ld(&self.blow_off_velocity);
+        let magnitude = c * (v.min(blow_off) + ld(&self.blow_off_ratio) * (v - blow_off).max(zero));
+        resisting += magnitude.copysign(travel_rate);
+        ld(&self.torsion_stiffness) * (ld(&self.theta_free) - theta) - ld(&self.torsion_damping) * theta_dot
+            + resisting * l
+    }
+
+    /// Arm angles from the wheel heights (updating `theta`, `cos`, `sin` from their previous
+    /// values; see `Model::evaluate`), wheel positions, and the suspension force on each wheel.
+    #[inline(always)]
+    pub fn arm_pass(
+        &self,
+        hull: &HullPose,
+        wheel_z: &[f64; MAX_WHEELS],
+        wheel_vz: &[f64; MAX_WHEELS],
+        arms: &mut Arms,
+        out: &mut ArmPass,
+    ) {
+        let r = &hull.r;
+        let (r31, r32, r33) = (r[(2, 0)], r[(2, 1)], r[(2, 2)]);
+        for g in 0..self.groups() {
+            let at = g * LANES;
+            let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
+            let (px, py, pz) = (ld(&self.pivot_x), ld(&self.pivot_y), ld(&self.pivot_z));
+            let l = ld(&self.arm_length);
+            let inv_l = ld(&self.inv_arm_length);
+            // the wheel centre's height above the pivot fixes the arm angle
+            let h = ld(wheel_z) - hull.z - (r31 * px + r32 * py + r33 * pz);
+            let sin_u = (-h * inv_l * hull.inv_rho).clamp(-1.0, 1.0);
+            let cos_u = (1.0 - sin_u * sin_u).sqrt();
+            let c = cos_u * hull.cos_phi + sin_u * hull.sin_phi;
+            let sn = sin_u * hull.cos_phi - cos_u * hull.sin_phi;
+            let (theta_in, cos_in, sin_in) = (ld(&arms.theta), ld(&arms.cos), ld(&arms.sin));
+            let step = sn * cos_in - c * sin_in;
+            let mut th = theta_in + asin_series(step);
+            if !step.abs().lt(F64x4::splat(ASIN_SERIES_LIMIT)).all() {
+                // a large change in one step (a start far from the last angle): the library asin
+                let (mut t, s, t0) = (th.to_array(), step.to_array(), theta_in.to_array());
+                for k in 0..LANES {
+                    if s[k].abs() >= ASIN_SERIES_LIMIT {
+                        t[k] = t0[k] + s[k].asin();
+                    }
+                }
+                th = F64x4::new(t);
+            }
+            th.store(&mut arms.theta, at);
+            c.store(&mut arms.cos, at);
+            sn.store(&mut arms.sin, at);
+            // wheel centre relative to the COM, world axes (z: wheel_z − z)
+            let (ax, az) = (px - l * c, pz - l * sn);
+            let x = r[(0, 0)] * ax + r[(0, 1)] * py + r[(0, 2)] * az;
+            let y = r[(1, 0)] * ax + r[(1, 1)] * py + r[(1, 2)] * az;
+            x.store(&mut out.rw_x, at);
+            y.store(&mut out.rw_y, at);
+            (hull.s + x * hull.ex + y * hull.ey).store(&mut out.s_wheel, at);
+            // ∂z_w/∂θ = ℓ(r31 sin θ − r33 cos θ) = −ℓρ·cos(θ + φ)
+            let dtheta_dz = -inv_l * hull.inv_rho / cos_u;
+            let hull_point_vz = hull.vz + hull.wx * y - hull.wy * x;
+            let theta_dot = (ld(wheel_vz) - hull_point_vz) * dtheta_dz;
+            (self.arm_torque(at, th, theta_dot) * dtheta_dz).store(&mut out.on_wheel, at);
+        }
+    }
+
+    /// Pad forces on the ground `(z_ground, slope)` under each wheel, the wheels' vertical
+    /// accelerations, and the lane sums of suspension and contact forces.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn contact_pass(
+        &self,
+        hull: &HullPose,
+        pad: &TrackParams,
+        wheel_z: &[f64; MAX_WHEELS],
+        wheel_vz: &[f64; MAX_WHEELS],
+        ground_z: &[f64; MAX_WHEELS],
+        ground_slope: &[f64; MAX_WHEELS],
+        arm: &ArmPass,
+        wheel_az: &mut [f64; MAX_WHEELS],
+        ground_force: &mut [f64; MAX_WHEELS],
+    ) -> LaneSums {
+        let mut sums = LaneSums::default();
+        let zero = F64x4::splat(0.0);
+        for g in 0..self.groups() {
+            let at = g * LANES;
+            let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
+            let (wz, sigma) = (ld(wheel_z), ld(ground_slope));
+            let (x, y, on_wheel) = (ld(&arm.rw_x), ld(&arm.rw_y), ld(&arm.on_wheel));
+            let radius = ld(&self.wheel_radius);
+            sums.hull_force_z -= on_wheel;
+            sums.hull_moment_x -= y * on_wheel;
+            sums.hull_moment_y += x * on_wheel;
+            let penetration = radius - (wz - ld(ground_z));
+            let rate = sigma * hull.v_fwd - ld(wheel_vz);
+            let pushing = (pad.pad_stiffness * penetration + pad.pad_damping * rate).max(zero);
+            let fc = penetration.le(zero).select(zero, pushing);
+            ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - GRAVITY).store(wheel_az, at);
+            fc.store(ground_force, at);
+            // contact point relative to the COM; a wheel in the air adds exact zeros
+            let pz = wz - hull.z - radius;
+            let a = fc / (1.0 + sigma * sigma).sqrt();
+            let a_slope = a * sigma;
+            let slope_load = sigma * fc;
+            sums.normal += fc;
+            sums.traction_weight += a;
+            sums.traction_rise += a_slope;
+            sums.traction_point[0] += x * a;
+            sums.traction_point[1] += y * a;
+            sums.traction_point[2] += pz * a;
+            sums.traction_rise_point.0 += a_slope * y;
+            sums.traction_rise_point.1 += a_slope * x;
+            sums.slope_load += slope_load;
+            sums.slope_load_point[0] += x * slope_load;
+            sums.slope_load_point[1] += y * slope_load;
+            sums.slope_load_point[2] += pz * slope_load;
+            sums.load_point[0] += x * fc;
+            sums.load_point[1] += y * fc;
+            sums.load_point[2] += pz * fc;
+        }
+        sums
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_match_the_scalar_laws() {
+        let preset = crate::presets::mbt();
+        let pivot = nalgebra::Vector3::new(1.0, 1.2, -0.3);
+        let stations: Vec<_> = preset
+            .stations
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let mut s = *s;
+                if i == 2 {
+                    s.damper = None;
+                }
+                (s, pivot, s.static_arm_angle + 0.05)
+            })
+            .collect();
+        let wheels = RoadWheels::new(&stations);
+        // angles and rates through bump, rebound, both stops and the damper's blow-off
+        for (theta_offset, theta_dot) in
+            [(0.0, 0.0), (-0.5, 3.0), (0.4, -2.5), (-0.05, 0.3), (0.05, -0.3), (0.2, 9.0), (-0.3, -9.0)]
+        {
+            for g in 0..wheels.groups() {
+                let at = g * LANES;
+                let theta: [f64; LANES] = std::array::from_fn(|k| {
+                    stations.get(at + k).map_or(0.0, |s| s.0.static_arm_angle) + theta_offset
+                });
+                let lanes = wheels.arm_torque(at, F64x4::new(theta), F64x4::splat(theta_dot)).to_array();
+                for k in 0..LANES {
+                    let expected = match stations.get(at + k) {
+                        Some((s, _, free)) => s.arm_torque(theta[k], theta_dot, *free),
+                        None => 0.0,
+                    };
+                    assert_eq!(lanes[k], expected, "wheel {} at θ offset {theta_offset}", at + k);
+                }
+            }
+        }
+    }
+}
