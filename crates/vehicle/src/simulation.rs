@@ -47,7 +47,7 @@ pub const HEADING_GAIN: f64 = 4.0;
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
-    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 1300× real time on the
+    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 1350× real time on the
     /// default scenario, docs/vehicle-model.md "Performance").
     #[default]
     SemiImplicitEuler,
@@ -256,6 +256,17 @@ struct Engine {
     omega: f64,
     force: f64,
     moment: f64,
+    /// The run's time step (s) and sinc(ω·dt/2) for it, so a step's mean costs one sine.
+    step_sinc: (f64, f64),
+}
+
+/// sin(x)/x.
+fn sinc(x: f64) -> f64 {
+    if x.abs() > 1e-4 {
+        x.sin() / x
+    } else {
+        1.0 - x * x / 6.0
+    }
 }
 
 /// Sums over the ground contacts of one evaluation, from which the tangential forces follow
@@ -499,6 +510,7 @@ impl Model {
             omega: 2.0 * std::f64::consts::PI * e.firing_frequency(),
             force: e.force_amplitude,
             moment: e.moment_amplitude,
+            step_sinc: (0.0, 1.0),
         });
         let path = Path::new(&manoeuvre.curvature);
         let straight = path.is_straight();
@@ -610,8 +622,9 @@ impl Model {
         let pass = &mut out.wheel_pass;
         rw.arm_pass(hull, &st.wheel_z, &st.wheel_vz, arms, pass);
         // the look-ups are gathers: scalar
-        for (i, wc) in self.wheels.iter().enumerate().take(MAX_WHEELS) {
-            (out.ground_z[i], out.ground_slope[i]) = self.wheel_ground(wc, pass.s_wheel[i]);
+        let grounds = out.ground_z.iter_mut().zip(out.ground_slope.iter_mut());
+        for ((wc, &s), (z, slope)) in self.wheels.iter().zip(&pass.s_wheel).zip(grounds) {
+            (*z, *slope) = self.wheel_ground(wc, s);
         }
         let sums = rw.contact_pass(
             hull,
@@ -697,10 +710,12 @@ impl Model {
         let pad = &self.track;
 
         for hw in &self.hull_wheels {
-            let rw = r * hw.point;
-            if st.pos.z + rw.z - hw.radius > self.track(hw.left).max_elevation() {
+            let p = hw.point;
+            let rw_z = r[(2, 0)] * p.x + r[(2, 1)] * p.y + r[(2, 2)] * p.z;
+            if st.pos.z + rw_z - hw.radius > self.track(hw.left).max_elevation() {
                 continue;
             }
+            let rw = r * p;
             let s_wheel = st.s + rw.x * ex + rw.y * ey;
             let (z_ground, sigma) = self.track(hw.left).elevation_and_slope(s_wheel);
             let penetration = hw.radius - (st.pos.z + rw.z - z_ground);
@@ -761,10 +776,13 @@ impl Model {
             }
         }
         if let Some(e) = self.engine.as_ref().filter(|_| loads) {
-            // the mean of sin ωt over [t0, t1] is sin(ω·t_mid)·sinc(ω(t1 − t0)/2): one sine
-            let half = 0.5 * e.omega * (t1 - t0);
-            let sinc = if half > 1e-4 { half.sin() / half } else { 1.0 - half * half / 6.0 };
-            let phase = (0.5 * e.omega * (t0 + t1)).sin() * sinc;
+            // the mean of sin ωt over [t0, t1] is sin(ω·t_mid)·sinc(ω(t1 − t0)/2); the span is
+            // the run's step but for the rounding of t1 − t0 (≤ 1e-12 s in an hour)
+            let (dt, step_sinc) = e.step_sinc;
+            let span = t1 - t0;
+            let averaging =
+                if (span - dt).abs() <= 1e-6 * dt { step_sinc } else { sinc(0.5 * e.omega * span) };
+            let phase = (0.5 * e.omega * (t0 + t1)).sin() * averaging;
             let f = Vector3::new(0.0, 0.0, e.force * phase);
             let mb = e.mount.cross(&f) + Vector3::new(e.moment * phase, 0.0, 0.0);
             force += r * f;
@@ -1004,7 +1022,10 @@ impl Simulation {
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
             });
         }
-        let model = Model::new(&vehicle, terrain, manoeuvre, &events)?;
+        let mut model = Model::new(&vehicle, terrain, manoeuvre, &events)?;
+        if let Some(e) = &mut model.engine {
+            e.step_sinc = (dt, sinc(0.5 * e.omega * dt));
+        }
         let (state, mut arms) = model.equilibrium()?;
         let mut static_theta = [0.0; MAX_WHEELS];
         static_theta[..model.n()].copy_from_slice(&arms.theta[..model.n()]);
@@ -1203,13 +1224,21 @@ impl Simulation {
     /// `i >= wheel_count()`.
     pub fn wheel(&self, i: usize) -> WheelSample {
         assert!(i < self.model.n(), "wheel index {i} out of range (0..{})", self.model.n());
-        let l = self.model.wheels[i].station.arm_length;
-        WheelSample {
-            travel: l * (self.static_theta[i] - self.arms.theta[i]),
-            force: self.rates.susp_force[i],
-            ground_force: self.rates.ground_force[i],
-            in_contact: self.rates.ground_force[i] > 0.0,
-        }
+        self.wheels().nth(i).expect("checked above")
+    }
+
+    /// Every road wheel now, in [`Self::wheel`]'s order.
+    pub fn wheels(&self) -> impl ExactSizeIterator<Item = WheelSample> + '_ {
+        let n = self.model.n();
+        self.model.wheels.iter().zip(&self.static_theta[..n]).enumerate().map(|(i, (w, static_theta))| {
+            let ground_force = self.rates.ground_force[i];
+            WheelSample {
+                travel: w.station.arm_length * (static_theta - self.arms.theta[i]),
+                force: self.rates.susp_force[i],
+                ground_force,
+                in_contact: ground_force > 0.0,
+            }
+        })
     }
 
     /// J, mechanical energy (kinetic + gravitational + elastic in torsion bars, stops and pads).

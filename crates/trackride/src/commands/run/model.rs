@@ -156,12 +156,8 @@ impl Ride for VehicleRide {
             s.hull_alpha_z,
         ];
         row[..WHEEL_START].copy_from_slice(&base);
-        for i in 0..self.sim.wheel_count() {
-            let w = self.sim.wheel(i);
-            let j = WHEEL_START + i * PER_WHEEL;
-            row[j] = w.travel;
-            row[j + 1] = w.force;
-            row[j + 2] = if w.in_contact { 1.0 } else { 0.0 };
+        for (columns, w) in row[WHEEL_START..].chunks_exact_mut(PER_WHEEL).zip(self.sim.wheels()) {
+            columns.copy_from_slice(&[w.travel, w.force, if w.in_contact { 1.0 } else { 0.0 }]);
         }
     }
 
