@@ -106,6 +106,13 @@ pub fn needed_poses(run: &RunSignals, washout: WashoutParams) -> Result<Vec<Pose
     Ok(poses)
 }
 
+/// The samples a first difference at sample `i` of `n` uses and the time between them (s):
+/// central inside, one-sided at the ends.
+fn difference_points(i: usize, n: usize, dt: f64) -> (usize, usize, f64) {
+    let (before, after) = (i.saturating_sub(1), (i + 1).min(n - 1));
+    (before, after, (after - before).max(1) as f64 * dt)
+}
+
 /// Requirements of `runs` under `washout`, judged against `platform`.
 pub fn evaluate(
     runs: &[RunSignals],
@@ -128,9 +135,8 @@ pub fn evaluate(
         }
         for i in 0..n {
             let q = poses[i].to_array();
-            let qp = poses[i.saturating_sub(1)].to_array();
-            let qn = poses[(i + 1).min(n - 1)].to_array();
-            let span = ((i + 1).min(n - 1) - i.saturating_sub(1)).max(1) as f64 * dt;
+            let (before, after, span) = difference_points(i, n, dt);
+            let (qp, qn) = (poses[before].to_array(), poses[after].to_array());
             for k in 0..6 {
                 excursion[k].push(q[k]);
                 velocity[k].push((qn[k] - qp[k]) / span);
@@ -145,7 +151,12 @@ pub fn evaluate(
                     run.specific_force[k].clone()
                 } else {
                     let w = &run.angular_velocity[k - 3];
-                    (0..n).map(|i| (w[(i + 1).min(n - 1)] - w[i.saturating_sub(1)]) / (2.0 * dt)).collect()
+                    (0..n)
+                        .map(|i| {
+                            let (before, after, span) = difference_points(i, n, dt);
+                            (w[after] - w[before]) / span
+                        })
+                        .collect()
                 };
                 // A bandwidth is a frequency read off the cumulative power, so resolution matters
                 // more than variance here: the Hann main lobe (±2 bins) would otherwise push the
@@ -207,6 +218,19 @@ fn verdict(k: usize, need: &DofNeed, limits: &AxisLimits) -> DofVerdict {
 mod tests {
     use super::*;
     use crate::presets;
+
+    /// Regression: the angular acceleration behind the rotational bandwidths divided the
+    /// one-sided end differences by 2·dt, halving the first and last samples.
+    #[test]
+    fn end_differences_are_not_halved() {
+        let (n, dt, rate) = (50, 0.01, 3.0);
+        let ramp: Vec<f64> = (0..n).map(|i| rate * i as f64 * dt).collect();
+        for i in 0..n {
+            let (before, after, span) = difference_points(i, n, dt);
+            let slope = (ramp[after] - ramp[before]) / span;
+            assert!((slope - rate).abs() < 1e-12, "sample {i}: {slope}");
+        }
+    }
 
     #[test]
     fn a_still_vehicle_needs_nothing_and_any_platform_meets_it() {

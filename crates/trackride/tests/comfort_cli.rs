@@ -2,11 +2,9 @@
 
 use std::f64::consts::PI;
 use std::io::Write;
-use std::process::{Command, Output};
 
-fn trackride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).output().expect("runs")
-}
+mod common;
+use common::{assert_success, stderr, stdout, trackride};
 
 /// A 400 Hz record: x 0.8 sin(2π·2t), y 0, z 1.2 sin(2π·5t), roll rate 0.05 sin(2π t).
 fn write_record(dir: &tempfile::TempDir, with_time: bool) -> std::path::PathBuf {
@@ -32,7 +30,7 @@ fn json_has_the_documented_shape_and_values() {
     let path = write_record(&dir, false);
     let out =
         trackride(&["comfort", path.to_str().unwrap(), "--rate", "400", "--columns", "ax,ay,az", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for axis in ["x", "y", "z"] {
         for key in ["weighting", "weighted_rms", "vdv", "mtvv", "crest_factor"] {
@@ -60,7 +58,7 @@ fn rate_from_the_time_column_and_rotation_columns() {
     let dir = tempfile::tempdir().unwrap();
     let path = write_record(&dir, true);
     let out = trackride(&["comfort", path.to_str().unwrap(), "--columns", "ax,ay,az,p,q,r", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((v["rate_hz"].as_f64().unwrap() - 400.0).abs() < 1e-6);
     assert_eq!(v["rotation"]["x"]["weighting"], "We");
@@ -83,8 +81,8 @@ fn table_output_is_readable() {
     let dir = tempfile::tempdir().unwrap();
     let path = write_record(&dir, false);
     let out = trackride(&["comfort", path.to_str().unwrap(), "--rate", "400", "--columns", "ax,ay,az"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8_lossy(&out.stdout);
+    assert_success(&out);
+    let text = stdout(&out);
     assert!(
         text.contains("Wk") && text.contains("vibration total value") && text.contains("absorbed power"),
         "{text}"
@@ -106,7 +104,7 @@ fn bad_input_is_one_line_naming_the_flag_or_line() {
     for (args, needle) in cases {
         let out = trackride(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&out.stderr);
+        let err = stderr(&out);
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(err.contains(needle), "{args:?}: {err}");
         assert!(out.stdout.is_empty());
@@ -115,7 +113,7 @@ fn bad_input_is_one_line_naming_the_flag_or_line() {
     std::fs::write(&bad, "ax,ay,az\n0,0,0\n0,x,0\n").unwrap();
     let out = trackride(&["comfort", bad.to_str().unwrap(), "--rate", "400", "--columns", "ax,ay,az"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.csv:3"));
+    assert!(stderr(&out).contains("bad.csv:3"));
     let out = trackride(&["comfort", p, "--rate", "400", "--columns", "ax,ay,az", "--posture", "lying"]);
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--posture"));
+    assert!(stderr(&out).contains("--posture"));
 }

@@ -9,9 +9,11 @@
 //! - on the seat columns rounded to `f32` they agree to the last few bits.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use serde_json::Value;
+
+mod common;
+use common::{assert_success, trackride_in};
 
 const SCENARIO: &str = r#"
 duration = 6.0
@@ -37,19 +39,14 @@ speed_kmh = 20.0
 
 const SEAT: [&str; 6] = ["driver_ax", "driver_ay", "driver_az", "driver_wx", "driver_wy", "driver_wz"];
 
-fn trackride(args: &[&str], cwd: &Path) -> Output {
-    let out =
-        Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).current_dir(cwd).output().expect("runs");
-    assert!(out.status.success(), "trackride {args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    out
-}
-
 fn comfort_json(csv: &Path, rate: f64, extra: &[&str], cwd: &Path) -> Value {
     let rate = rate.to_string();
     let columns = SEAT.join(",");
     let mut args = vec!["comfort", csv.to_str().unwrap(), "--rate", &rate, "--columns", &columns, "--json"];
     args.extend_from_slice(extra);
-    serde_json::from_slice(&trackride(&args, cwd).stdout).expect("comfort --json prints JSON")
+    let out = trackride_in(cwd, &args);
+    assert_success(&out);
+    serde_json::from_slice(&out.stdout).expect("comfort --json prints JSON")
 }
 
 /// Same keys everywhere; numbers within `rel` (relative, or `abs` near zero); everything else equal.
@@ -73,7 +70,7 @@ fn assert_same(a: &Value, b: &Value, rel: f64, abs: f64, path: &str) {
 fn run() -> (tempfile::TempDir, Value) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("s.toml"), SCENARIO).unwrap();
-    trackride(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_success(&trackride_in(dir.path(), &["run", "s.toml", "--out", "out"]));
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap()).unwrap();
     (dir, summary)

@@ -10,6 +10,9 @@ use std::time::{Duration, Instant};
 use trackride::commands::live::control::{self, Controls};
 use trackride::commands::live::protocol::{status, PlatformPacket};
 
+mod common;
+use common::{assert_success, command, stderr, stdout, trackride};
+
 const SCENARIO: &str = r#"
 duration = 2.0
 dt = 0.001
@@ -24,10 +27,6 @@ at = 4.0
 [motion]
 speed_kmh = 20
 "#;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_trackride"))
-}
 
 fn scenario(dir: &Path) -> PathBuf {
     let path = dir.join("live.toml");
@@ -104,7 +103,7 @@ fn packets_arrive_at_the_rate_without_gaps_and_within_limits() {
     let dir = tempfile::tempdir().unwrap();
     let (socket, addr) = receiver();
     let stats_path = dir.path().join("stats.json");
-    let child = bin()
+    let child = command()
         .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--rate", "200"])
         .args(["--duration", "2.5", "--ramp", "0.5", "--stats", stats_path.to_str().unwrap()])
         .stdout(Stdio::piped())
@@ -113,9 +112,9 @@ fn packets_arrive_at_the_rate_without_gaps_and_within_limits() {
         .unwrap();
     let packets = collect(&socket, Duration::from_secs(20));
     let out = finish(child);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     check_packets(&packets);
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = stdout(&out);
     assert!(stdout.contains("compute") && stdout.contains("p99"), "{stdout}");
 
     let s = stats(&stats_path);
@@ -144,12 +143,12 @@ fn packets_arrive_at_the_rate_without_gaps_and_within_limits() {
 fn text_format_is_one_line_per_packet_sequence_first() {
     let dir = tempfile::tempdir().unwrap();
     let (socket, addr) = receiver();
-    let out = bin()
+    let out = command()
         .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--format", "text"])
         .args(["--duration", "0.5", "--quiet"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     assert!(out.stdout.is_empty(), "--quiet printed");
     let mut buf = [0u8; 2048];
     let mut k = 0u32;
@@ -170,7 +169,7 @@ fn the_watchdog_brakes_and_parks_and_garbage_is_counted() {
     let (socket, addr) = receiver();
     let control_addr = free_port();
     let stats_path = dir.path().join("stats.json");
-    let child = bin()
+    let child = command()
         .args([
             "live",
             scenario(dir.path()).to_str().unwrap(),
@@ -217,7 +216,7 @@ fn the_watchdog_brakes_and_parks_and_garbage_is_counted() {
     let packets = collect(&socket, Duration::from_secs(20));
     sender.join().unwrap();
     let out = finish(child);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     check_packets(&packets);
 
     let watchdog: Vec<&PlatformPacket> =
@@ -243,7 +242,7 @@ fn the_watchdog_brakes_and_parks_and_garbage_is_counted() {
 fn sigterm_parks_the_platform_sends_the_final_packet_and_exits_zero() {
     let dir = tempfile::tempdir().unwrap();
     let (socket, addr) = receiver();
-    let child = bin()
+    let child = command()
         .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--duration", "60"])
         .args(["--ramp", "0.2"])
         .stdout(Stdio::piped())
@@ -265,7 +264,7 @@ fn sigterm_parks_the_platform_sends_the_final_packet_and_exits_zero() {
     let stopped = Instant::now();
     packets.extend(collect(&socket, Duration::from_secs(15)));
     let out = finish(child);
-    assert!(out.status.success(), "exit {:?}: {}", out.status, String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     assert!(stopped.elapsed() < Duration::from_secs(15));
     check_packets(&packets);
     assert!(packets.iter().any(|(_, p)| p.status & status::PARKING != 0));
@@ -274,8 +273,8 @@ fn sigterm_parks_the_platform_sends_the_final_packet_and_exits_zero() {
 }
 
 fn usage_error(args: &[&str]) -> String {
-    let out = bin().args(args).output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    let out = trackride(args);
+    let stderr = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     stderr

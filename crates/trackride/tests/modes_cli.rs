@@ -1,16 +1,13 @@
 //! `trackride modes` driven through the real binary.
 
-use std::process::{Command, Output};
-
-fn trackride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).output().expect("runs")
-}
+mod common;
+use common::{assert_success, stderr, stdout, trackride};
 
 #[test]
 fn json_has_the_documented_keys_and_consistent_decrements() {
     for preset in ["m113", "mbt"] {
         let out = trackride(&["modes", "--vehicle", preset, "--json"]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert_success(&out);
         let value: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let modes = value["modes"].as_array().expect("modes array");
         assert!(modes.iter().any(|m| m["motion"] == "bounce"), "{preset} has a bounce mode");
@@ -48,8 +45,8 @@ fn json_has_the_documented_keys_and_consistent_decrements() {
 #[test]
 fn table_lists_the_modes() {
     let out = trackride(&["modes", "--vehicle", "mbt", "--speed", "20"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8_lossy(&out.stdout);
+    assert_success(&out);
+    let text = stdout(&out);
     assert!(text.contains("bounce") && text.contains("f_n (Hz)"), "{text}");
 }
 
@@ -57,10 +54,10 @@ fn table_lists_the_modes() {
 fn unknown_preset_names_the_flag_and_lists_presets() {
     let out = trackride(&["modes", "--vehicle", "tiger"]);
     assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert_eq!(err.trim_end().lines().count(), 1);
     assert!(err.contains("--vehicle") && err.contains("m113") && err.contains("mbt"), "{err}");
     let out = trackride(&["modes", "--vehicle", "mbt", "--speed", "-3"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed"));
+    assert!(stderr(&out).contains("--speed"));
 }

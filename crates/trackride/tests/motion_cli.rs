@@ -1,19 +1,9 @@
 //! The motion commands driven through the real binary.
 
 use std::path::Path;
-use std::process::Command;
 
-fn trackride(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).output().expect("run trackride")
-}
-
-fn stdout(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{stderr, stdout, trackride};
 
 /// A synthetic run: 20 s at 100 Hz of a 1 m/s² forward acceleration from t = 2 s plus a 2 Hz
 /// heave vibration of 1.5 m/s² and a small roll oscillation.
@@ -64,6 +54,12 @@ fn cue_errors_are_one_line_exit_2_and_create_nothing() {
     let err = stderr(&out);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("w.toml:5") && err.contains("rate_limit"), "{err}");
+    // a wrong type names its table and key, as scenario errors do
+    std::fs::write(&bad, "[translational.surge]\ngain = \"fast\"\n").unwrap();
+    let out = trackride(&["cue", dir.path().to_str().unwrap(), "--washout", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(err.contains("w.toml:2") && err.contains("[translational.surge] gain:"), "{err}");
     std::fs::write(&bad, "[translational.heave]\nzeta = -1\n").unwrap();
     let out = trackride(&["cue", dir.path().to_str().unwrap(), "--washout", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));

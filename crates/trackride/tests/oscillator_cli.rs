@@ -2,14 +2,14 @@
 //! (exit code 2, one stderr line naming the flag, no output file created or touched).
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn trackride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride"))
-        .arg("oscillator")
-        .args(args)
-        .output()
-        .expect("run trackride")
+mod common;
+use common::{assert_success, stderr, trackride};
+
+/// `trackride oscillator ARGS`.
+fn oscillator(args: &[&str]) -> Output {
+    trackride(&[&["oscillator"], args].concat())
 }
 
 #[test]
@@ -18,7 +18,7 @@ fn good_run_writes_csv_summary_and_plot() {
     let csv = dir.path().join("osc.csv");
     let json = dir.path().join("osc.json");
     let svg = dir.path().join("osc.svg");
-    let out = trackride(&[
+    let out = oscillator(&[
         "--duration",
         "2",
         "--dt",
@@ -40,7 +40,7 @@ fn good_run_writes_csv_summary_and_plot() {
         "--seed",
         "3",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_success(&out);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("t,x,y,z,vx,vy,vz,ax,ay,az"));
@@ -79,16 +79,16 @@ fn good_run_writes_csv_summary_and_plot() {
 
 #[test]
 fn demo_runs_with_no_flags_and_prints_the_summary() {
-    let out = trackride(&[]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = oscillator(&[]);
+    assert_success(&out);
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["axes"]["y"]["regime"], "critically_damped");
 }
 
 #[test]
 fn free_axis_and_force_vector() {
-    let out = trackride(&["--stiffness", "4e6,0,4e6", "--force-vector", "0,100,0", "--summary", "-"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = oscillator(&["--stiffness", "4e6,0,4e6", "--force-vector", "0,100,0", "--summary", "-"]);
+    assert_success(&out);
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["axes"]["y"]["regime"], "free");
     assert!(summary["axes"]["y"]["static_offset"].is_null());
@@ -106,8 +106,8 @@ fn assert_rejected(args: &[&str], flag: &str) {
         let mut all: Vec<&str> = args.to_vec();
         let csv_arg = csv.to_str().unwrap().to_string();
         all.extend(["--out", &csv_arg]);
-        let out = trackride(&all);
-        let stderr = String::from_utf8_lossy(&out.stderr);
+        let out = oscillator(&all);
+        let stderr = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
         assert!(stderr.contains(flag), "{args:?} should name {flag}: {stderr}");
@@ -158,9 +158,9 @@ fn bad_inputs_exit_2_naming_the_flag_without_output() {
 
 #[test]
 fn output_in_a_missing_folder_is_rejected() {
-    let out = trackride(&["--out", "/nonexistent-folder/out.csv"]);
+    let out = oscillator(&["--out", "/nonexistent-folder/out.csv"]);
     assert_eq!(out.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stderr = stderr(&out);
     assert!(stderr.contains("--out") && stderr.lines().count() == 1, "{stderr}");
     assert!(!Path::new("/nonexistent-folder").exists());
 }

@@ -1,14 +1,7 @@
 //! `trackride ride-limit` through the real binary.
 
-use std::process::Command;
-
-fn trackride(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).output().expect("runs")
-}
-
-fn stderr(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stderr).to_string()
-}
+mod common;
+use common::{assert_success, stderr, trackride};
 
 #[test]
 fn bad_input_names_the_flag_and_creates_nothing() {
@@ -74,7 +67,7 @@ fn rougher_ground_gives_a_lower_ride_limited_speed() {
         "--json",
         "--quiet",
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
     let points = doc["points"].as_array().unwrap();
     assert_eq!(points.len(), 2);
@@ -115,7 +108,7 @@ fn obstacle_json_uses_height_cm() {
         "--json",
         "--quiet",
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let p = &doc["points"][0];
     assert_eq!(p["height_cm"].as_f64(), Some(10.0));

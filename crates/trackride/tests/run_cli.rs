@@ -2,16 +2,10 @@
 //! nothing written), the columns and row count of a short run, summary.json's keys, bit-for-bit
 //! reproduction.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
-fn trackride(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).current_dir(cwd).output().expect("runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+mod common;
+use common::{assert_success, stderr, stdout, trackride_in};
 
 /// Writes `text` as `name` in a fresh temporary folder.
 fn scenario(text: &str) -> (tempfile::TempDir, PathBuf) {
@@ -44,7 +38,7 @@ at = 1.0
 fn assert_bad_input(text: &str, expected: &[&str]) {
     let (dir, path) = scenario(text);
     let out_dir = dir.path().join("out");
-    let out = trackride(&["run", path.to_str().unwrap(), "--out", out_dir.to_str().unwrap()], dir.path());
+    let out = trackride_in(dir.path(), &["run", path.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
@@ -84,8 +78,10 @@ fn out_must_not_be_a_file() {
     let (dir, path) = scenario(SHORT);
     let file = dir.path().join("taken");
     std::fs::write(&file, "x").unwrap();
-    let out =
-        trackride(&["run", path.to_str().unwrap(), "--out", file.to_str().unwrap(), "--quiet"], dir.path());
+    let out = trackride_in(
+        dir.path(),
+        &["run", path.to_str().unwrap(), "--out", file.to_str().unwrap(), "--quiet"],
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--out"));
 }
@@ -93,11 +89,11 @@ fn out_must_not_be_a_file() {
 fn run_short(text: &str) -> (tempfile::TempDir, PathBuf) {
     let (dir, path) = scenario(text);
     let out_dir = dir.path().join("out");
-    let out = trackride(
-        &["run", path.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--quiet"],
+    let out = trackride_in(
         dir.path(),
+        &["run", path.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--quiet"],
     );
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
     assert!(out.stdout.is_empty(), "--quiet prints nothing");
     (dir, out_dir)
 }
@@ -192,16 +188,16 @@ fn a_run_reproduces_bit_for_bit() {
 #[test]
 fn check_validates_without_writing() {
     let (dir, path) = scenario(SHORT);
-    let out = trackride(&["run", path.to_str().unwrap(), "--check"], dir.path());
-    assert!(out.status.success(), "{}", stderr(&out));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("ok"));
+    let out = trackride_in(dir.path(), &["run", path.to_str().unwrap(), "--check"]);
+    assert_success(&out);
+    assert!(stdout(&out).contains("ok"));
     assert!(!dir.path().join("trackride-out").exists());
 }
 
 #[test]
 fn the_builtin_default_checks() {
     let dir = tempfile::tempdir().unwrap();
-    let out = trackride(&["run", "--check"], dir.path());
-    assert!(out.status.success(), "{}", stderr(&out));
+    let out = trackride_in(dir.path(), &["run", "--check"]);
+    assert_success(&out);
     assert!(!dir.path().join("trackride-out").exists());
 }

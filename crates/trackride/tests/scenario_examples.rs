@@ -2,7 +2,9 @@
 //! examples/default.toml is the built-in default.
 
 use std::path::PathBuf;
-use std::process::Command;
+
+mod common;
+use common::{command, stderr};
 
 fn examples_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
@@ -23,13 +25,8 @@ fn every_example_checks() {
         );
     }
     for path in &names {
-        let out = Command::new(env!("CARGO_BIN_EXE_trackride"))
-            .arg("run")
-            .arg(path)
-            .arg("--check")
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+        let out = command().arg("run").arg(path).arg("--check").output().unwrap();
+        assert!(out.status.success(), "{}: {}", path.display(), stderr(&out));
     }
 }
 

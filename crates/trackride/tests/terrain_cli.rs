@@ -1,15 +1,9 @@
 //! `trackride terrain generate|psd` driven through the real binary.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn trackride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trackride")).args(args).output().expect("binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+mod common;
+use common::{assert_success, stderr, stdout, trackride};
 
 fn path(dir: &Path, name: &str) -> String {
     dir.join(name).to_string_lossy().into_owned()
@@ -24,7 +18,7 @@ fn generate_then_psd_recovers_the_class() {
         "terrain", "generate", "--class", "D", "--length", "2000", "--dx", "0.05", "--seed", "7", "--out",
         &csv, "--plot", &svg,
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("s,z_left,z_right"));
@@ -42,7 +36,7 @@ fn generate_then_psd_recovers_the_class() {
 
     let table = path(dir.path(), "psd.csv");
     let out = trackride(&["terrain", "psd", &csv, "--out", &table, "--json"]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["class"], "D");
     assert_eq!(json["left"]["class"], "D");
@@ -53,7 +47,7 @@ fn generate_then_psd_recovers_the_class() {
     assert!(psd.starts_with("n,gd_left,gd_right\n"));
 
     let out = trackride(&["terrain", "psd", &csv]);
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = stdout(&out);
     assert!(text.contains("class D"), "{text}");
 }
 
@@ -64,7 +58,7 @@ fn rms_and_gd0_options_work() {
     let out = trackride(&[
         "terrain", "generate", "--rms", "0.0508", "--length", "1000", "--dx", "0.1", "--out", &csv,
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
     let out = trackride(&["terrain", "psd", &csv, "--json"]);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (l, r) =
@@ -84,7 +78,7 @@ fn rms_and_gd0_options_work() {
         "--out",
         &csv,
     ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_success(&out);
 }
 
 #[test]

@@ -208,7 +208,7 @@ impl Path {
             heading.push(acc);
         }
         let mut path = Path { points: points.to_vec(), heading, heading_at_zero: 0.0 };
-        path.heading_at_zero = path.raw_heading(0.0);
+        path.heading_at_zero = path.raw_at(0.0).1;
         path
     }
 
@@ -216,30 +216,29 @@ impl Path {
         self.points.iter().all(|p| p.1 == 0.0)
     }
 
-    pub fn curvature(&self, s: f64) -> f64 {
-        interpolate(&self.points, s)
+    /// Curvature (1/m) and heading (rad, ψ(0) = 0) at `s`, from one search of the points.
+    pub fn at(&self, s: f64) -> (f64, f64) {
+        let (curvature, heading) = self.raw_at(s);
+        (curvature, heading - self.heading_at_zero)
     }
 
-    fn raw_heading(&self, s: f64) -> f64 {
+    /// Curvature and heading relative to ψ at the first point.
+    fn raw_at(&self, s: f64) -> (f64, f64) {
         let p = &self.points;
         if p.is_empty() {
-            return 0.0;
+            return (0.0, 0.0);
         }
         if s <= p[0].0 {
-            return p[0].1 * (s - p[0].0);
+            return (p[0].1, p[0].1 * (s - p[0].0));
         }
         let last = p.len() - 1;
         if s >= p[last].0 {
-            return self.heading[last] + p[last].1 * (s - p[last].0);
+            return (p[last].1, self.heading[last] + p[last].1 * (s - p[last].0));
         }
         let i = p.partition_point(|q| q.0 <= s) - 1;
-        let k = self.curvature(s);
-        self.heading[i] + 0.5 * (p[i].1 + k) * (s - p[i].0)
-    }
-
-    /// rad, path heading at `s` with ψ(0) = 0.
-    pub fn heading(&self, s: f64) -> f64 {
-        self.raw_heading(s) - self.heading_at_zero
+        let ((x0, k0), (x1, k1)) = (p[i], p[i + 1]);
+        let k = k0 + (k1 - k0) * (s - x0) / (x1 - x0);
+        (k, self.heading[i] + 0.5 * (k0 + k) * (s - x0))
     }
 }
 
@@ -251,11 +250,17 @@ mod tests {
     fn heading_integrates_the_curvature() {
         // constant κ = 0.01 from s = 0: ψ = 0.01 s
         let p = Path::new(&[(0.0, 0.01), (100.0, 0.01)]);
-        assert!((p.heading(50.0) - 0.5).abs() < 1e-12);
+        assert!((p.at(50.0).1 - 0.5).abs() < 1e-12);
         // a ramp from 0 to 0.02 over 0..100: ψ(100) = 1.0
         let p = Path::new(&[(0.0, 0.0), (100.0, 0.02)]);
-        assert!((p.heading(100.0) - 1.0).abs() < 1e-12);
-        assert!((p.heading(50.0) - 0.25).abs() < 1e-12);
+        assert!((p.at(100.0).1 - 1.0).abs() < 1e-12);
+        assert!((p.at(50.0).1 - 0.25).abs() < 1e-12);
+        // the curvature of the same search: κ(50) = 0.01, held beyond the ends
+        assert!((p.at(50.0).0 - 0.01).abs() < 1e-15);
+        assert_eq!(p.at(-5.0).0, 0.0);
+        assert_eq!(p.at(150.0).0, 0.02);
+        // beyond the last point the heading grows at the held curvature: ψ(150) = 1 + 0.02·50
+        assert!((p.at(150.0).1 - 2.0).abs() < 1e-12);
     }
 
     #[test]

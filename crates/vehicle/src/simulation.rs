@@ -759,8 +759,9 @@ impl Model {
                 Some(d) => (d.curvature(), 0.0),
                 None if self.straight => (0.0, -ey),
                 None => {
-                    let (sr, cr) = self.path.heading(st.s).sin_cos();
-                    (self.path.curvature(st.s), sr * ex - cr * ey)
+                    let (curvature, heading) = self.path.at(st.s);
+                    let (sr, cr) = heading.sin_cos();
+                    (curvature, sr * ex - cr * ey)
                 }
             };
             moment.z +=
@@ -1269,14 +1270,7 @@ mod tests {
     /// geometry over rough ground.
     #[test]
     fn tracked_arm_angles_match_the_exact_geometry() {
-        let v = crate::presets::mbt();
-        let n = 4000;
-        let z: Vec<f64> = (0..n)
-            .map(|i| 0.05 * (i as f64 * 0.05 * 1.3).sin() + 0.03 * (i as f64 * 0.05 * 3.1).cos())
-            .collect();
-        let track = terrain::TrackProfile::new(0.0, 0.05, z);
-        let ground = terrain::Profile { gauge: v.track.gauge, left: track.clone(), right: track };
-        let mut sim = Simulation::new(v, ground, Manoeuvre::constant(8.0), Vec::new(), 1e-3).unwrap();
+        let mut sim = rough_run(crate::presets::mbt(), wide_lanes_available());
         let mut worst: f64 = 0.0;
         for _ in 0..3000 {
             sim.step().unwrap();
@@ -1289,6 +1283,7 @@ mod tests {
         assert!(worst < 1e-12, "arm angle error {worst} rad");
     }
 
+    /// `vehicle` at 10 m/s over two superposed sines (±13 cm), with the lane width given.
     fn rough_run(vehicle: VehicleParams, wide_lanes: bool) -> Simulation {
         let n = 4000;
         let z: Vec<f64> = (0..n)

@@ -80,14 +80,8 @@ pub fn load_washout(path: Option<&Path>) -> Result<WashoutParams> {
     let name = path.display();
     let text =
         std::fs::read_to_string(path).map_err(|e| usage(format!("--washout: cannot read '{name}': {e}")))?;
-    let file: WashoutFile = toml::from_str(&text).map_err(|e| {
-        let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-        let message = e.message().replace('\n', " ");
-        match line {
-            Some(line) => usage(format!("{name}:{line}: {message}")),
-            None => usage(format!("{name}: {message}")),
-        }
-    })?;
+    let file: WashoutFile = toml::from_str(&text)
+        .map_err(|e| usage(super::run::scenario::describe_toml_error(&name.to_string(), &text, &e)))?;
     file.to_params().map_err(|e| usage(format!("{name}: {e}")))
 }
 
