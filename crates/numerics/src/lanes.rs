@@ -127,6 +127,19 @@ impl F64x4 {
         F64x4(zip(self.0, sign.0, f64::copysign))
     }
 
+    /// The lane sums of `a`, `b`, `c`, `d`, each as `(l0 + l1) + (l2 + l3)`: four horizontal
+    /// sums for the price of about one (a transpose-and-add the compiler emits as `haddpd`).
+    #[inline(always)]
+    pub fn horizontal_sums(a: Self, b: Self, c: Self, d: Self) -> Self {
+        let pairs = |x: [f64; LANES]| ([x[0], x[2]], [x[1], x[3]]);
+        let ((a02, a13), (b02, b13)) = (pairs(a.0), pairs(b.0));
+        let ((c02, c13), (d02, d13)) = (pairs(c.0), pairs(d.0));
+        // first level: l0 + l1 and l2 + l3 of each
+        let low = F64x4([a02[0], b02[0], c02[0], d02[0]]) + F64x4([a13[0], b13[0], c13[0], d13[0]]);
+        let high = F64x4([a02[1], b02[1], c02[1], d02[1]]) + F64x4([a13[1], b13[1], c13[1], d13[1]]);
+        low + high
+    }
+
     /// Where `self >= other`.
     #[inline(always)]
     pub fn ge(self, other: Self) -> Mask4 {
@@ -253,6 +266,16 @@ mod tests {
         assert_eq!(x.ge(y).select(x, y).to_array(), [2.5, 2.5, 3.0, 4.0]);
         assert!(!x.ge(y).all());
         assert!(x.ge(F64x4::splat(0.0)).all());
+    }
+
+    #[test]
+    fn horizontal_sums_add_each_vector_in_pairs() {
+        let v = |k: f64| F64x4::new([k, 1e-16 * k, -k, 1e-16 * k]);
+        let sums = F64x4::horizontal_sums(v(1.0), v(2.0), v(3.0), v(-1.0)).to_array();
+        for (sum, k) in sums.iter().zip([1.0, 2.0, 3.0, -1.0]) {
+            let l = v(k).to_array();
+            assert_eq!(sum.to_bits(), ((l[0] + l[1]) + (l[2] + l[3])).to_bits());
+        }
     }
 
     #[test]

@@ -27,6 +27,8 @@ use crate::hull::{euler_zyx, inertia_matrix, quaternion_from_euler, rotate_by_bo
 use crate::loads::{self, Pulse};
 use crate::manoeuvre::{Event, Manoeuvre, Path, SPEED_COMMAND_TIME_CONSTANT};
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE};
+use numerics::lanes::F64x4;
+
 use crate::running_gear::road_wheels::{ArmPass, HullPose, LaneSums, RoadWheels};
 use crate::running_gear::{RoadWheelStationParams, TrackParams};
 
@@ -297,21 +299,30 @@ struct ContactSums {
 }
 
 impl ContactSums {
-    /// The road wheels' sums, folded from their lanes.
+    /// The road wheels' sums folded from their lanes: the suspension's vertical force and its
+    /// moments about x and y on the hull, and the contact sums.
     #[inline]
-    fn from_lanes(l: &LaneSums) -> Self {
-        let t = LaneSums::total;
-        let v = |p: &[numerics::lanes::F64x4; 3]| Vector3::new(t(p[0]), t(p[1]), t(p[2]));
-        ContactSums {
-            normal: t(l.normal),
-            traction_weight: t(l.traction_weight),
-            traction_rise: t(l.traction_rise),
-            traction_point: v(&l.traction_point),
-            traction_rise_point: (t(l.traction_rise_point.0), t(l.traction_rise_point.1)),
-            slope_load: t(l.slope_load),
-            slope_load_point: v(&l.slope_load_point),
-            load_point: v(&l.load_point),
-        }
+    fn from_lanes(l: &LaneSums) -> ([f64; 3], Self) {
+        let sums = |a, b, c, d| F64x4::horizontal_sums(a, b, c, d).to_array();
+        let [fz, mx, my, normal] = sums(l.hull_force_z, l.hull_moment_x, l.hull_moment_y, l.normal);
+        let [weight, rise, rise_py, rise_px] =
+            sums(l.traction_weight, l.traction_rise, l.traction_rise_point.0, l.traction_rise_point.1);
+        let [tx, ty, tz, slope] =
+            sums(l.traction_point[0], l.traction_point[1], l.traction_point[2], l.slope_load);
+        let [sx, sy, sz, lx] =
+            sums(l.slope_load_point[0], l.slope_load_point[1], l.slope_load_point[2], l.load_point[0]);
+        let [ly, lz, _, _] = sums(l.load_point[1], l.load_point[2], F64x4::splat(0.0), F64x4::splat(0.0));
+        let contacts = ContactSums {
+            normal,
+            traction_weight: weight,
+            traction_rise: rise,
+            traction_point: Vector3::new(tx, ty, tz),
+            traction_rise_point: (rise_py, rise_px),
+            slope_load: slope,
+            slope_load_point: Vector3::new(sx, sy, sz),
+            load_point: Vector3::new(lx, ly, lz),
+        };
+        ([fz, mx, my], contacts)
     }
 
     #[inline]
@@ -703,10 +714,9 @@ impl Model {
             v_fwd,
         };
         let wheel_sums = self.road_wheel_forces(&hull, st, arms, out);
-        let total = LaneSums::total;
-        let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + total(wheel_sums.hull_force_z));
-        let mut moment = Vector3::new(total(wheel_sums.hull_moment_x), total(wheel_sums.hull_moment_y), 0.0);
-        let mut contacts = ContactSums::from_lanes(&wheel_sums);
+        let (hull_force, mut contacts) = ContactSums::from_lanes(&wheel_sums);
+        let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + hull_force[0]);
+        let mut moment = Vector3::new(hull_force[1], hull_force[2], 0.0);
         let pad = &self.track;
 
         for hw in &self.hull_wheels {
@@ -1153,10 +1163,10 @@ impl Simulation {
     fn check(&self, t: f64) -> Result<(), VehicleError> {
         let st = &self.state;
         let n = self.model.n();
-        let mut worst_arm: f64 = 0.0;
-        for i in 0..n {
-            worst_arm = worst_arm.max((self.arms.theta[i] - self.static_theta[i]).abs());
-        }
+        // (a NaN here would be passed over, as by f64::max; the finite checks below catch it)
+        let worst_arm = (self.arms.theta[..n].iter().zip(&self.static_theta[..n]))
+            .map(|(theta, static_theta)| (theta - static_theta).abs())
+            .fold(0.0, |worst, swing| if swing > worst { swing } else { worst });
         // a NaN anywhere in a wheel's state reaches the hull's accelerations through its
         // suspension force in the same evaluation
         let what = if !(worst_arm.is_finite()

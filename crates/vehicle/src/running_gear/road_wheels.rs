@@ -62,6 +62,9 @@ pub(crate) struct RoadWheels {
     blow_off_ratio: [f64; MAX_WHEELS],
     wheel_radius: [f64; MAX_WHEELS],
     inv_unsprung_mass: [f64; MAX_WHEELS],
+    /// 1 for a wheel, 0 for a padding lane: keeps padding out of the sums whatever ground it
+    /// is given.
+    presence: [f64; MAX_WHEELS],
 }
 
 /// What the wheel passes need of the hull at this instant.
@@ -99,7 +102,7 @@ pub(crate) struct ArmPass {
 }
 
 /// Sums over the road wheels of the contact pass, lane by lane (folded in a fixed order by
-/// [`LaneSums::total`], so the result does not depend on the instruction set).
+/// `ContactSums::from_lanes`, so the result does not depend on the instruction set).
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct LaneSums {
     /// N, Σ of the suspension forces on the hull (vertical) and N·m, their moments about x, y.
@@ -116,15 +119,6 @@ pub(crate) struct LaneSums {
     pub slope_load: F64x4,
     pub slope_load_point: [F64x4; 3],
     pub load_point: [F64x4; 3],
-}
-
-impl LaneSums {
-    /// The sum of the four lanes, always in the same order.
-    #[inline(always)]
-    pub fn total(x: F64x4) -> f64 {
-        let l = x.to_array();
-        (l[0] + l[1]) + (l[2] + l[3])
-    }
 }
 
 impl RoadWheels {
@@ -156,6 +150,7 @@ impl RoadWheels {
             blow_off_ratio: z,
             wheel_radius: z,
             inv_unsprung_mass: z,
+            presence: z,
         };
         for (i, (s, pivot, theta_free)) in stations.iter().enumerate() {
             w.pivot_x[i] = pivot.x;
@@ -181,6 +176,7 @@ impl RoadWheels {
             }
             w.wheel_radius[i] = s.wheel_radius;
             w.inv_unsprung_mass[i] = 1.0 / s.unsprung_mass;
+            w.presence[i] = 1.0;
         }
         w
     }
@@ -299,7 +295,7 @@ impl RoadWheels {
             let penetration = radius - (wz - ld(ground_z));
             let rate = sigma * hull.v_fwd - ld(wheel_vz);
             let pushing = (pad.pad_stiffness * penetration + pad.pad_damping * rate).max(zero);
-            let fc = penetration.le(zero).select(zero, pushing);
+            let fc = penetration.le(zero).select(zero, pushing) * ld(&self.presence);
             ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - GRAVITY).store(wheel_az, at);
             fc.store(ground_force, at);
             // contact point relative to the COM; a wheel in the air adds exact zeros
