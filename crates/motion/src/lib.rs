@@ -27,7 +27,6 @@
 
 pub mod cueing;
 pub mod fidelity;
-pub mod filters;
 pub mod hexapod;
 pub mod limiting;
 pub mod limits;

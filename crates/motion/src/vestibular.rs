@@ -7,7 +7,7 @@
 //!   ω̂/ω = τa·τL·s² / ((τa·s + 1)(τL·s + 1)(τS·s + 1)), τL = 5.73 s, τS = 0.005 s, τa = 80 s
 //!   (adaptation), unity gain in the mid band.
 
-use crate::filters::{AnalogSection, Cascade};
+use numerics::sos::{AnalogSection, FixedCascade};
 
 pub const OTOLITH_TAU_A: f64 = 13.2;
 pub const OTOLITH_TAU_L: f64 = 5.33;
@@ -16,27 +16,33 @@ pub const CANAL_TAU_L: f64 = 5.73;
 pub const CANAL_TAU_S: f64 = 0.005;
 pub const CANAL_TAU_A: f64 = 80.0;
 
+/// A vestibular model for one axis: at most two sections (the canal needs two).
+pub type Vestibular = FixedCascade<2>;
+
 /// The otolith filter for one axis at sample interval `dt`.
-pub fn otolith(dt: f64) -> Cascade {
-    Cascade::new(&[AnalogSection::lead_lag(OTOLITH_TAU_A, OTOLITH_TAU_L, OTOLITH_TAU_S)], dt)
+pub fn otolith(dt: f64) -> Vestibular {
+    FixedCascade::from_analog(
+        &[AnalogSection::lead_lag(OTOLITH_TAU_A, OTOLITH_TAU_L, OTOLITH_TAU_S)],
+        1.0 / dt,
+    )
 }
 
 /// The semicircular-canal filter for one axis at sample interval `dt`.
-pub fn canal(dt: f64) -> Cascade {
-    let adaptation = AnalogSection { b: [0.0, CANAL_TAU_A, 0.0], a: [1.0, CANAL_TAU_A, 0.0] };
+pub fn canal(dt: f64) -> Vestibular {
+    let adaptation = AnalogSection { num: [0.0, CANAL_TAU_A, 0.0], den: [0.0, CANAL_TAU_A, 1.0] };
     let torsion = AnalogSection {
-        b: [0.0, CANAL_TAU_L, 0.0],
-        a: [1.0, CANAL_TAU_L + CANAL_TAU_S, CANAL_TAU_L * CANAL_TAU_S],
+        num: [0.0, CANAL_TAU_L, 0.0],
+        den: [CANAL_TAU_L * CANAL_TAU_S, CANAL_TAU_L + CANAL_TAU_S, 1.0],
     };
-    Cascade::new(&[adaptation, torsion], dt)
+    FixedCascade::from_analog(&[adaptation, torsion], 1.0 / dt)
 }
 
 /// The signal through `filter`, started in the steady state of its first sample.
-pub fn filtered(mut filter: Cascade, signal: &[f64]) -> Vec<f64> {
+pub fn filtered(mut filter: Vestibular, signal: &[f64]) -> Vec<f64> {
     if let Some(&first) = signal.first() {
         filter.settle(first);
     }
-    signal.iter().map(|&x| filter.step(x)).collect()
+    signal.iter().map(|&x| filter.process(x)).collect()
 }
 
 #[cfg(test)]
@@ -49,7 +55,7 @@ mod tests {
         // A sustained rate decays (adaptation): the canal output for a step goes to zero.
         let step: Vec<f64> = vec![1.0; 200_000];
         let mut c = canal(dt);
-        let out: Vec<f64> = step.iter().map(|&x| c.step(x)).collect();
+        let out: Vec<f64> = step.iter().map(|&x| c.process(x)).collect();
         // Closed-form step response with τS → 0 (τS = 5 ms is negligible after 1 s):
         // y(t) = (e^(−t/τL)/τL − e^(−t/τa)/τa) / (1/τL − 1/τa).
         for t in [1.0, 5.0, 20.0] {
@@ -67,7 +73,7 @@ mod tests {
         let mut c = canal(0.001);
         let mut peak: f64 = 0.0;
         for i in 0..700_000 {
-            let y = c.step((w * i as f64 * 0.001).sin());
+            let y = c.process((w * i as f64 * 0.001).sin());
             if i > 650_000 {
                 peak = peak.max(y.abs());
             }

@@ -3,7 +3,8 @@
 //! - [`lanes`]: four `f64` lanes computed together, which the compiler turns into vector
 //!   instructions (bit-identical to scalar code on every machine).
 //! - [`ode`]: fixed-step integrators for small, fixed-size state vectors (no allocation per step).
-//! - [`sos`]: second-order-section (biquad) digital filters, run sample by sample.
+//! - [`sos`]: second-order-section (biquad) digital filters designed from analog sections, run sample
+//!   by sample: `Cascade` (any length) and `FixedCascade` (inline, `Copy`, for real-time state).
 //! - [`spectrum`]: Welch power spectral density estimates.
 //! - [`stats`]: descriptive statistics (RMS, percentiles) over sampled signals.
 //!

@@ -1,11 +1,23 @@
 //! Second-order-section (biquad) digital filters and their design from analog prototypes.
 //!
-//! - [`AnalogSection`]: a second-order analog transfer function `H(s)`, evaluated on `s = jω`.
+//! - [`AnalogSection`]: a second-order analog transfer function `H(s)`, evaluated on `s = jω`, with
+//!   named forms by frequency in Hz and Q ([`AnalogSection::lowpass`], [`AnalogSection::highpass`])
+//!   or by ω in rad/s and damping ratio ζ ([`AnalogSection::low_pass2`], `high_pass2`,
+//!   `band_pass2`, `double_integrated_high_pass2`, `high_pass1`, `integrated_high_pass1`,
+//!   `lead_lag`), the forms motion cueing and vestibular models are written in.
 //! - [`Biquad`]: one digital section `(b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²)`, designed from an
-//!   analog section by the bilinear transform with pre-warping ([`Biquad::bilinear`]) or by pole
-//!   matching with magnitude-matched zeros ([`Biquad::matched_magnitude`]).
+//!   analog section by the bilinear transform with pre-warping at a chosen frequency
+//!   ([`Biquad::bilinear`]) or at the section's own natural frequency
+//!   ([`Biquad::bilinear_at_natural_frequency`]), or by pole matching with magnitude-matched zeros
+//!   ([`Biquad::matched_magnitude`]).
 //! - [`Cascade`]: sections in series with an overall gain, run sample by sample in transposed direct
-//!   form II with no allocation, and its frequency response.
+//!   form II with no allocation, and its frequency response; any number of sections, held in `Vec`s
+//!   (construction allocates).
+//! - [`FixedCascade`]: the same filter with at most `N` sections held inline: `Copy`, never
+//!   allocates, for filter banks that live inside a real-time state (the motion-cueing loop).
+//!
+//! Both cascades can start in the steady state of a constant input (`settle`), so a filter started
+//! on a signal's first value does not ring.
 //!
 //! Not for: filter design by specification (order selection, elliptic/Chebyshev prototypes) or
 //! zero-phase (forward-backward) filtering; this module discretises a given analog prototype for
@@ -20,6 +32,13 @@
 //! assert!((gain - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
 //! let y = filter.process(1.0);
 //! assert!(y > 0.0);
+//!
+//! // A washout-style high pass s²/(s² + 2ζωs + ω²) at ω = 2 rad/s, 100 Hz, held inline: its
+//! // response to a sustained step returns to zero.
+//! use numerics::sos::FixedCascade;
+//! let mut washout = FixedCascade::<2>::from_analog(&[AnalogSection::high_pass2(2.0, 0.7)], 100.0);
+//! let last = (0..5000).map(|_| washout.process(1.0)).last().unwrap();
+//! assert!(last.abs() < 1e-12);
 //! ```
 
 use std::f64::consts::PI;
@@ -47,6 +66,58 @@ impl AnalogSection {
     pub fn highpass(f0_hz: f64, q: f64) -> Self {
         let w = 2.0 * PI * f0_hz;
         Self { num: [1.0, 0.0, 0.0], den: [1.0, w / q, w * w] }
+    }
+
+    /// Low pass `ω² / (s² + 2ζωs + ω²)`, unit gain at DC. `omega` in rad/s, `zeta` the damping
+    /// ratio (= 1 / (2Q)).
+    pub fn low_pass2(omega: f64, zeta: f64) -> Self {
+        Self { num: [0.0, 0.0, omega * omega], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+    }
+
+    /// High pass `s² / (s² + 2ζωs + ω²)`. `omega` in rad/s.
+    pub fn high_pass2(omega: f64, zeta: f64) -> Self {
+        Self { num: [1.0, 0.0, 0.0], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+    }
+
+    /// `s / (s² + 2ζωs + ω²)`: a band pass with gain `1 / (2ζω)` at ω, or equally a second-order
+    /// high pass followed by an integrator (how a washout turns angular rate into angle). `omega`
+    /// in rad/s.
+    pub fn band_pass2(omega: f64, zeta: f64) -> Self {
+        Self { num: [0.0, 1.0, 0.0], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+    }
+
+    /// `1 / (s² + 2ζωs + ω²)`: a second-order high pass followed by two integrators (how a washout
+    /// turns acceleration into position without an open integrator). `omega` in rad/s.
+    pub fn double_integrated_high_pass2(omega: f64, zeta: f64) -> Self {
+        Self { num: [0.0, 0.0, 1.0], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+    }
+
+    /// First-order high pass `s / (s + ω)`. `omega` in rad/s.
+    pub fn high_pass1(omega: f64) -> Self {
+        Self { num: [0.0, 1.0, 0.0], den: [0.0, 1.0, omega] }
+    }
+
+    /// `1 / (s + ω)`: a first-order high pass followed by an integrator. `omega` in rad/s.
+    pub fn integrated_high_pass1(omega: f64) -> Self {
+        Self { num: [0.0, 0.0, 1.0], den: [0.0, 1.0, omega] }
+    }
+
+    /// Lead-lag `(τa s + 1) / ((τ1 s + 1)(τ2 s + 1))`, unit gain at DC. Time constants in s.
+    pub fn lead_lag(tau_a: f64, tau_1: f64, tau_2: f64) -> Self {
+        Self { num: [0.0, tau_a, 1.0], den: [tau_1 * tau_2, tau_1 + tau_2, 1.0] }
+    }
+
+    /// rad/s, the frequency the section's poles sit at: `√(d2/d0)` for a second-order
+    /// denominator, `|d2/d1|` for a first-order one, 0 for a constant one.
+    pub fn natural_frequency(&self) -> f64 {
+        let [d0, d1, d2] = self.den;
+        if d0 != 0.0 {
+            (d2 / d0).abs().sqrt()
+        } else if d1 != 0.0 {
+            (d2 / d1).abs()
+        } else {
+            0.0
+        }
     }
 
     /// `H(jω)` at angular frequency `omega` (rad/s).
@@ -104,7 +175,30 @@ impl Biquad {
     /// reaches towards Nyquist.
     pub fn bilinear(analog: &AnalogSection, rate_hz: f64, prewarp_hz: f64) -> Self {
         let wp = 2.0 * PI * prewarp_hz;
-        let c = wp / (wp / (2.0 * rate_hz)).tan();
+        Self::tustin(analog, wp / (wp / (2.0 * rate_hz)).tan())
+    }
+
+    /// Bilinear transform of `analog` at `rate_hz`, pre-warped at the section's
+    /// [natural frequency](AnalogSection::natural_frequency) when that lies below a third of
+    /// Nyquist (`ω0 T < π/3`), unwarped (`s = 2 rate (1 - z⁻¹)/(1 + z⁻¹)`) otherwise. Stable analog
+    /// sections stay stable at any rate and DC gains are exact (s = 0 maps to z = 1), so a high
+    /// pass's step response settles to exactly zero; the response is exact at the natural
+    /// frequency and off by O((ωT/2)²) below it.
+    pub fn bilinear_at_natural_frequency(analog: &AnalogSection, rate_hz: f64) -> Self {
+        let w0 = analog.natural_frequency();
+        let warped = w0 > 0.0 && w0 / rate_hz < PI / 3.0;
+        Self::tustin(analog, if warped { w0 / (w0 / (2.0 * rate_hz)).tan() } else { 2.0 * rate_hz })
+    }
+
+    /// The substitution `s = c (1 - z⁻¹) / (1 + z⁻¹)`, normalised to `a0 = 1`. A first-order
+    /// section stays first order (`b2 = a2 = 0`): multiplying it through by `(1 + z⁻¹)²` would add
+    /// a cancelling pole and zero on the unit circle at Nyquist, which rounding leaves marginal.
+    fn tustin(analog: &AnalogSection, c: f64) -> Self {
+        if analog.num[0] == 0.0 && analog.den[0] == 0.0 {
+            let map = |p: &[f64; 3]| [p[1] * c + p[2], p[2] - p[1] * c];
+            let (n, d) = (map(&analog.num), map(&analog.den));
+            return Self { b0: n[0] / d[0], b1: n[1] / d[0], b2: 0.0, a1: d[1] / d[0], a2: 0.0 };
+        }
         let map = |p: &[f64; 3]| {
             let (c2, c1) = (p[0] * c * c, p[1] * c);
             [c2 + c1 + p[2], 2.0 * (p[2] - c2), c2 - c1 + p[2]]
@@ -198,6 +292,47 @@ impl Biquad {
     pub fn is_stable(&self) -> bool {
         self.a2.abs() < 1.0 && self.a1.abs() < 1.0 + self.a2
     }
+
+    /// `H(z = 1)`, the gain for a constant input (infinite for a pole at z = 1).
+    pub fn dc_gain(&self) -> f64 {
+        (self.b0 + self.b1 + self.b2) / (1.0 + self.a1 + self.a2)
+    }
+
+    /// One sample through the section in transposed direct form II, with its two words of state.
+    #[inline(always)]
+    fn step(&self, state: &mut [f64; 2], x: f64) -> f64 {
+        let y = self.b0 * x + state[0];
+        state[0] = self.b1 * x - self.a1 * y + state[1];
+        state[1] = self.b2 * x - self.a2 * y;
+        y
+    }
+
+    /// The state in which a constant input `x` gives the constant output `dc_gain · x`.
+    fn steady_state(&self, x: f64) -> [f64; 2] {
+        let y = self.dc_gain() * x;
+        let s1 = self.b2 * x - self.a2 * y;
+        [self.b1 * x - self.a1 * y + s1, s1]
+    }
+}
+
+/// Shared by both cascades: one sample through `sections` (input already scaled by the gain).
+#[inline(always)]
+fn run_sections(sections: &[Biquad], state: &mut [[f64; 2]], input: f64) -> f64 {
+    sections.iter().zip(state.iter_mut()).fold(input, |x, (c, s)| c.step(s, x))
+}
+
+/// Shared by both cascades: the steady state of every section for a constant input `x`.
+fn settle_sections(sections: &[Biquad], state: &mut [[f64; 2]], gain: f64, x: f64) {
+    let mut v = x * gain;
+    for (c, s) in sections.iter().zip(state.iter_mut()) {
+        *s = c.steady_state(v);
+        v *= c.dc_gain();
+    }
+}
+
+/// Shared by both cascades: `H(e^{jωT})` of `sections` in series with `gain`.
+fn sections_response(sections: &[Biquad], gain: f64, f_hz: f64, rate_hz: f64) -> Complex<f64> {
+    sections.iter().fold(Complex::new(gain, 0.0), |h, c| h * c.response(f_hz, rate_hz))
 }
 
 /// Biquads in series with an overall gain, run sample by sample (transposed direct form II).
@@ -228,17 +363,16 @@ impl Cascade {
         self.state.iter_mut().for_each(|s| *s = [0.0; 2]);
     }
 
+    /// Sets the state to the steady state for a constant input `x` (as if `x` had always been the
+    /// input), so a filter started on a signal's first value does not ring. Needs stable sections.
+    pub fn settle(&mut self, x: f64) {
+        settle_sections(&self.sections, &mut self.state, self.gain, x);
+    }
+
     /// Filters one sample.
     #[inline]
     pub fn process(&mut self, input: f64) -> f64 {
-        let mut x = input * self.gain;
-        for (c, s) in self.sections.iter().zip(self.state.iter_mut()) {
-            let y = c.b0 * x + s[0];
-            s[0] = c.b1 * x - c.a1 * y + s[1];
-            s[1] = c.b2 * x - c.a2 * y;
-            x = y;
-        }
-        x
+        run_sections(&self.sections, &mut self.state, input * self.gain)
     }
 
     /// Filters `input` into `output` (same length).
@@ -270,26 +404,86 @@ impl Cascade {
         let mut st: [[f64; 2]; N] = std::array::from_fn(|k| self.state[k]);
         let gain = self.gain;
         for v in data.iter_mut() {
-            let mut x = *v * gain;
-            for k in 0..N {
-                let y = c[k].b0 * x + st[k][0];
-                st[k][0] = c[k].b1 * x - c[k].a1 * y + st[k][1];
-                st[k][1] = c[k].b2 * x - c[k].a2 * y;
-                x = y;
-            }
-            *v = x;
+            *v = run_sections(&c, &mut st, *v * gain);
         }
         self.state[..N].copy_from_slice(&st);
     }
 
     /// `H(e^{jωT})` of the whole cascade at `f_hz` for sample rate `rate_hz`.
     pub fn response(&self, f_hz: f64, rate_hz: f64) -> Complex<f64> {
-        self.sections.iter().fold(Complex::new(self.gain, 0.0), |h, c| h * c.response(f_hz, rate_hz))
+        sections_response(&self.sections, self.gain, f_hz, rate_hz)
     }
 
     /// True when every section is stable.
     pub fn is_stable(&self) -> bool {
         self.sections.iter().all(Biquad::is_stable)
+    }
+}
+
+/// A [`Cascade`] of at most `N` sections held inline: `Copy`, and neither construction nor
+/// [`FixedCascade::process`] allocates, so banks of them can live inside a real-time loop's state
+/// (one per axis of a motion-cueing washout). Same arithmetic, in the same order, as [`Cascade`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedCascade<const N: usize> {
+    sections: [Biquad; N],
+    state: [[f64; 2]; N],
+    len: usize,
+    gain: f64,
+}
+
+impl<const N: usize> FixedCascade<N> {
+    /// `sections` (at most `N`) in series with `gain`. Panics when there are more than `N`.
+    pub fn new(sections: &[Biquad], gain: f64) -> Self {
+        assert!(sections.len() <= N, "{} sections for a cascade of at most {N}", sections.len());
+        let mut slots = [Biquad::IDENTITY; N];
+        slots[..sections.len()].copy_from_slice(sections);
+        Self { sections: slots, state: [[0.0; 2]; N], len: sections.len(), gain }
+    }
+
+    /// The analog `sections` (at most `N`) in series, each discretised at `rate_hz` by
+    /// [`Biquad::bilinear_at_natural_frequency`], unit gain.
+    pub fn from_analog(sections: &[AnalogSection], rate_hz: f64) -> Self {
+        assert!(sections.len() <= N, "{} sections for a cascade of at most {N}", sections.len());
+        let mut cascade = Self::new(&[], 1.0);
+        for (slot, s) in cascade.sections.iter_mut().zip(sections) {
+            *slot = Biquad::bilinear_at_natural_frequency(s, rate_hz);
+        }
+        cascade.len = sections.len();
+        cascade
+    }
+
+    pub fn sections(&self) -> &[Biquad] {
+        &self.sections[..self.len]
+    }
+
+    pub fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    /// Clears the internal state (as if the input had always been zero).
+    pub fn reset(&mut self) {
+        self.state = [[0.0; 2]; N];
+    }
+
+    /// Sets the state to the steady state for a constant input `x`, as [`Cascade::settle`].
+    pub fn settle(&mut self, x: f64) {
+        settle_sections(&self.sections[..self.len], &mut self.state, self.gain, x);
+    }
+
+    /// Filters one sample.
+    #[inline]
+    pub fn process(&mut self, input: f64) -> f64 {
+        run_sections(&self.sections[..self.len], &mut self.state, input * self.gain)
+    }
+
+    /// `H(e^{jωT})` of the whole cascade at `f_hz` for sample rate `rate_hz`.
+    pub fn response(&self, f_hz: f64, rate_hz: f64) -> Complex<f64> {
+        sections_response(self.sections(), self.gain, f_hz, rate_hz)
+    }
+
+    /// True when every section is stable.
+    pub fn is_stable(&self) -> bool {
+        self.sections().iter().all(Biquad::is_stable)
     }
 }
 
@@ -372,5 +566,135 @@ mod tests {
             }
         }
         assert!((peak - gain).abs() < 2e-3 * gain, "{peak} vs {gain}");
+    }
+    #[test]
+    fn named_rad_per_second_forms_match_their_closed_forms() {
+        let (w, zeta) = (3.0, 0.4);
+        let j = Complex::new(0.0, 1.0);
+        let close = |a: Complex<f64>, b: Complex<f64>| (a - b).norm() < 1e-12 * b.norm().max(1.0);
+        // At s = jω the denominator s² + 2ζωs + ω² is 2ζω² j.
+        let den = j * (2.0 * zeta * w * w);
+        assert!(close(AnalogSection::low_pass2(w, zeta).response(w), Complex::new(w * w, 0.0) / den));
+        assert!(close(AnalogSection::high_pass2(w, zeta).response(w), Complex::new(-w * w, 0.0) / den));
+        assert!(close(
+            AnalogSection::band_pass2(w, zeta).response(w),
+            Complex::new(1.0 / (2.0 * zeta * w), 0.0)
+        ));
+        assert!(close(AnalogSection::double_integrated_high_pass2(w, zeta).response(w), den.inv()));
+        assert!(close(AnalogSection::high_pass1(w).response(w), j / (j + 1.0)));
+        assert!(close(AnalogSection::integrated_high_pass1(w).response(w), (j * w + w).inv()));
+        let (ta, t1, t2) = (13.2, 5.33, 0.66);
+        let lead_lag = AnalogSection::lead_lag(ta, t1, t2).response(0.7);
+        assert!(close(lead_lag, (j * (ta * 0.7) + 1.0) / ((j * (t1 * 0.7) + 1.0) * (j * (t2 * 0.7) + 1.0))));
+        // The Hz/Q form is the same section with Q = 1/(2ζ).
+        let hz = AnalogSection::lowpass(w / (2.0 * PI), 1.0 / (2.0 * zeta));
+        assert!(close(hz.response(1.3), AnalogSection::low_pass2(w, zeta).response(1.3)));
+        assert_eq!(AnalogSection::low_pass2(w, zeta).natural_frequency(), w);
+        assert_eq!(AnalogSection::high_pass1(w).natural_frequency(), w);
+        assert!(
+            (AnalogSection::lead_lag(ta, t1, t2).natural_frequency() - 1.0 / (t1 * t2).sqrt()).abs() < 1e-15
+        );
+    }
+
+    #[test]
+    fn natural_frequency_bilinear_is_the_analog_response_on_the_warped_axis() {
+        // The bilinear map s = c (1 - z⁻¹)/(1 + z⁻¹) sends z = e^{j2πf/rate} to s = j c tan(πf/rate):
+        // the digital response at f is the analog one at Ω = c tan(πf/rate), with c = ω0/tan(ω0T/2)
+        // when pre-warped (so Ω = ω0 at f = ω0/2π) and c = 2·rate when not.
+        let rate = 100.0;
+        let warped = AnalogSection::low_pass2(3.0, 0.5);
+        let unwarped = AnalogSection::high_pass2(150.0, 0.7); // ω0 T = 1.5 > π/3
+        let first_order = AnalogSection::high_pass1(2.0);
+        let cases = [
+            (warped, 3.0 / (1.5f64 / rate).tan()),
+            (unwarped, 2.0 * rate),
+            (first_order, 2.0 / (1.0f64 / rate).tan()),
+        ];
+        for (analog, c) in cases {
+            let d = Biquad::bilinear_at_natural_frequency(&analog, rate);
+            for f in [0.0, 0.1, 3.0 / (2.0 * PI), 5.0, 20.0, 45.0] {
+                let omega = c * (PI * f / rate).tan();
+                let (ha, hd) = (analog.response(omega), d.response(f, rate));
+                assert!((ha - hd).norm() < 1e-12 * ha.norm().max(1.0), "{f} Hz: {ha} vs {hd}");
+            }
+            assert!(d.is_stable());
+        }
+        // A first-order section stays first order (no pole on the unit circle at Nyquist).
+        let d = Biquad::bilinear_at_natural_frequency(&first_order, rate);
+        assert_eq!((d.b2, d.a2), (0.0, 0.0));
+        // Exact at the natural frequency itself.
+        let d = Biquad::bilinear_at_natural_frequency(&warped, rate);
+        assert!((d.response(3.0 / (2.0 * PI), rate) - warped.response(3.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn high_pass_step_response_settles_to_exactly_zero() {
+        // Final value theorem: lim s·H(s)/s = H(0) = 0 for s²/(s²+2ζωs+ω²).
+        let mut f = FixedCascade::<1>::from_analog(&[AnalogSection::high_pass2(2.0, 0.7)], 100.0);
+        let mut y = 1.0;
+        for _ in 0..5000 {
+            y = f.process(1.0);
+        }
+        assert!(y.abs() < 1e-12, "{y}");
+    }
+
+    #[test]
+    fn fixed_cascade_sine_amplitude_matches_the_analog_gain_at_the_prewarp_frequency() {
+        let section = AnalogSection::low_pass2(3.0, 0.5);
+        let dt = 0.01;
+        let analog_gain = section.response(3.0).norm();
+        let mut f = FixedCascade::<3>::from_analog(&[section], 1.0 / dt);
+        let mut peak: f64 = 0.0;
+        for i in 0..20000 {
+            let y = f.process((3.0 * i as f64 * dt).sin());
+            if i > 10000 {
+                peak = peak.max(y.abs());
+            }
+        }
+        assert!((peak - analog_gain).abs() < 2e-3 * analog_gain, "{peak} vs {analog_gain}");
+    }
+
+    #[test]
+    fn settle_gives_the_dc_steady_state() {
+        let section = AnalogSection::lead_lag(13.2, 5.33, 0.66);
+        let mut fixed = FixedCascade::<2>::from_analog(&[section, AnalogSection::low_pass2(4.0, 0.7)], 100.0);
+        let mut vec = Cascade::new(fixed.sections().to_vec(), 1.5);
+        fixed.settle(2.0);
+        vec.settle(2.0);
+        // DC gain 1 for both analog sections, and exactly so after the bilinear transform, whose
+        // coefficients span ~6 decades at this rate: rounding only.
+        for _ in 0..3 {
+            let y = fixed.process(2.0);
+            assert!((y - 2.0).abs() < 1e-9, "{y}");
+            let y = vec.process(2.0);
+            assert!((y - 3.0).abs() < 1e-9, "{y}");
+        }
+        // A high pass settles at zero output and passes zero on to the next section.
+        let mut hp = FixedCascade::<2>::from_analog(&[AnalogSection::high_pass1(1.0), section], 100.0);
+        hp.settle(5.0);
+        assert!(hp.process(5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fixed_cascade_equals_the_vec_cascade_bit_for_bit() {
+        let analog = [AnalogSection::lowpass(30.0, 0.8), AnalogSection::high_pass1(20.0)];
+        let sections: Vec<Biquad> = analog.iter().map(|a| Biquad::bilinear(a, 1000.0, 30.0)).collect();
+        let mut vec = Cascade::new(sections.clone(), 0.7);
+        let mut fixed = FixedCascade::<3>::new(&sections, 0.7);
+        assert_eq!(fixed.sections(), vec.sections());
+        for i in 0..997 {
+            let x = ((i * 7919) % 113) as f64 - 56.0;
+            assert_eq!(fixed.process(x), vec.process(x));
+        }
+        assert_eq!(fixed.response(42.0, 1000.0), vec.response(42.0, 1000.0));
+        assert!(fixed.is_stable());
+        fixed.reset();
+        assert_eq!(fixed.process(0.0), 0.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "at most 1")]
+    fn fixed_cascade_rejects_more_sections_than_its_capacity() {
+        FixedCascade::<1>::new(&[Biquad::IDENTITY; 2], 1.0);
     }
 }

@@ -33,6 +33,108 @@ impl Series {
     }
 }
 
+/// Points a long signal keeps when drawn as a line ([`thin`], [`Envelope`]): enough for a panel
+/// 800–1000 px wide (two or more points per pixel column), small enough for light SVG files.
+pub const LINE_POINTS: usize = 4000;
+
+/// At most `max_points` of `points` (in drawing order) for a line plot, keeping the peaks: the
+/// points are cut into `max_points / 2` runs of (nearly) equal length and each run contributes
+/// its minimum and its maximum, in their original order. A plain stride would drop the spikes a
+/// vibration plot is read for; this draws the same outline as the full signal. Inputs of at
+/// most `max_points` come back whole; NaN never counts as a run's extreme. `max_points` is taken
+/// as at least 2.
+pub fn thin<I>(points: I, max_points: usize) -> Vec<(f64, f64)>
+where
+    I: IntoIterator<Item = (f64, f64)>,
+    I::IntoIter: ExactSizeIterator,
+{
+    let points = points.into_iter();
+    let mut envelope = Envelope::new(points.len(), max_points);
+    for (x, y) in points {
+        envelope.push(x, y);
+    }
+    envelope.finish()
+}
+
+/// [`thin`] for a signal that arrives one point at a time (a simulation's rows): memory is
+/// bounded by `max_points` whatever the length, and [`Envelope::push`] never allocates.
+#[derive(Debug, Clone)]
+pub struct Envelope {
+    /// Expected number of points; 0 when every point is kept.
+    total: usize,
+    buckets: usize,
+    /// Points pushed so far.
+    pushed: usize,
+    /// Current run, and the point count at which it ends: run b covers
+    /// [b·total/buckets, (b+1)·total/buckets).
+    bucket: usize,
+    bucket_end: usize,
+    /// (index, x, y) of the current run's minimum and maximum so far.
+    lo: Option<(usize, f64, f64)>,
+    hi: Option<(usize, f64, f64)>,
+    points: Vec<(f64, f64)>,
+}
+
+impl Envelope {
+    /// For a signal of `total_points` (the expected length; points pushed beyond it go on in runs
+    /// of the same length) drawn with at most `max_points`.
+    pub fn new(total_points: usize, max_points: usize) -> Self {
+        let buckets = (max_points / 2).max(1);
+        let total = if total_points <= max_points { 0 } else { total_points };
+        Self {
+            total,
+            buckets,
+            pushed: 0,
+            bucket: 0,
+            bucket_end: total / buckets,
+            lo: None,
+            hi: None,
+            points: Vec::with_capacity(total_points.min(max_points.max(2)) + 2),
+        }
+    }
+
+    #[inline]
+    pub fn push(&mut self, x: f64, y: f64) {
+        if self.total == 0 {
+            self.points.push((x, y));
+            return;
+        }
+        if !y.is_nan() {
+            let here = Some((self.pushed, x, y));
+            // strict comparisons: the first of equal extremes wins
+            if !matches!(self.lo, Some((_, _, lo)) if lo <= y) {
+                self.lo = here;
+            }
+            if !matches!(self.hi, Some((_, _, hi)) if hi >= y) {
+                self.hi = here;
+            }
+        }
+        self.pushed += 1;
+        if self.pushed == self.bucket_end {
+            self.flush();
+            self.bucket += 1;
+            // total > max_points >= 2·buckets, so every run holds at least two points
+            self.bucket_end = (self.bucket + 1) * self.total / self.buckets;
+        }
+    }
+
+    fn flush(&mut self) {
+        if let (Some(lo), Some(hi)) = (self.lo.take(), self.hi.take()) {
+            let (first, second) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+            self.points.push((first.1, first.2));
+            if second.0 != first.0 {
+                self.points.push((second.1, second.2));
+            }
+        }
+    }
+
+    /// The kept points, in the order they were pushed.
+    pub fn finish(mut self) -> Vec<(f64, f64)> {
+        self.flush();
+        self.points
+    }
+}
+
 /// One panel of a figure.
 #[derive(Debug, Clone, Default)]
 pub struct Chart {
@@ -186,6 +288,54 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn thin_keeps_the_extremes_in_order_and_bounds_the_points() {
+        let n = 100_000;
+        let y = |i: usize| match i {
+            54_321 => 7.0,
+            777 => -5.0,
+            _ => (i as f64 * 0.01).sin(),
+        };
+        let points = thin((0..n).map(|i| (i as f64, y(i))), 3000);
+        assert!(points.len() <= 3000, "{}", points.len());
+        assert!(points.contains(&(54_321.0, 7.0)) && points.contains(&(777.0, -5.0)));
+        assert!(points.windows(2).all(|w| w[0].0 < w[1].0), "order kept");
+        // every kept point is one of the input's
+        assert!(points.iter().all(|&(x, v)| v == y(x as usize)));
+    }
+
+    #[test]
+    fn thin_returns_short_signals_whole_and_skips_nan() {
+        let short: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, -(i as f64))).collect();
+        assert_eq!(thin(short.iter().copied(), 10), short);
+        let with_nan = (0..100).map(|i| (i as f64, if i < 50 { f64::NAN } else { 1.0 }));
+        let points = thin(with_nan, 10);
+        assert!(points.iter().all(|p| p.1 == 1.0) && !points.is_empty());
+    }
+
+    #[test]
+    fn thin_uses_the_whole_budget_and_streaming_past_the_expected_length_stays_bounded() {
+        // 7501 rows into 1500 points: runs of 10 or 11, each with a distinct min and max
+        let ramp = |n: usize| (0..n).map(|i| (i as f64, i as f64));
+        assert_eq!(thin(ramp(7501), 1500).len(), 1500);
+        let mut envelope = Envelope::new(10_000, 1000);
+        for (x, y) in ramp(12_000) {
+            envelope.push(x, y);
+        }
+        assert_eq!(envelope.finish().len(), 1200, "extra points go on in runs of the same length");
+    }
+
+    #[test]
+    fn streamed_envelope_equals_thin_of_the_whole_signal() {
+        let signal: Vec<(f64, f64)> =
+            (0..12_345).map(|i| (i as f64 * 1e-3, (i as f64 * 0.37).sin())).collect();
+        let mut envelope = Envelope::new(signal.len(), 1000);
+        for &(x, y) in &signal {
+            envelope.push(x, y);
+        }
+        assert_eq!(envelope.finish(), thin(signal.iter().copied(), 1000));
+    }
 
     #[test]
     fn renders_linear_and_log_charts_with_labels() {

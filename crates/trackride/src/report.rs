@@ -20,7 +20,7 @@ use human_load::spinal::{SED_HIGH_MPA, SED_LOW_MPA};
 use human_load::Weighting;
 use serde_json::Value;
 
-use crate::plot::{render_svg, Chart, Series};
+use crate::plot::{render_svg, thin, Chart, Series};
 use crate::table::Table;
 
 /// m/s², lower edges of the ISO 2631-1 Annex C comfort reactions.
@@ -35,7 +35,8 @@ pub const COMFORT_BANDS: [(f64, &str); 5] = [
 /// Hz, the band over which ISO 2631-1 weights translational vibration.
 const BAND_HZ: (f64, f64) = (0.5, 80.0);
 
-/// Points per plotted series (a min/max pair per bucket keeps the peaks).
+/// Points per plotted series: fewer than [`crate::plot::LINE_POINTS`] because the page inlines
+/// every figure.
 const PLOT_POINTS: usize = 1500;
 
 /// A traffic-light rating.
@@ -341,30 +342,9 @@ fn format_value(v: f64) -> String {
     }
 }
 
-/// At most [`PLOT_POINTS`] points of `y` against `x`, a min and a max per bucket.
-fn envelope(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
-    let n = x.len().min(y.len());
-    let buckets = PLOT_POINTS / 2;
-    if n <= PLOT_POINTS {
-        return x.iter().zip(y).map(|(a, b)| (*a, *b)).collect();
-    }
-    let mut out = Vec::with_capacity(PLOT_POINTS);
-    for b in 0..buckets {
-        let (start, end) = (b * n / buckets, ((b + 1) * n / buckets).max(b * n / buckets + 1));
-        let (mut lo, mut hi) = (start, start);
-        for i in start..end {
-            if y[i] < y[lo] {
-                lo = i;
-            }
-            if y[i] > y[hi] {
-                hi = i;
-            }
-        }
-        let (first, second) = if lo <= hi { (lo, hi) } else { (hi, lo) };
-        out.push((x[first], y[first]));
-        out.push((x[second], y[second]));
-    }
-    out
+/// `y` against `x` thinned to [`PLOT_POINTS`], peaks kept.
+fn thinned(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    thin(x.iter().copied().zip(y.iter().copied()), PLOT_POINTS)
 }
 
 /// Figures of the page: (caption, panels, panel height).
@@ -380,7 +360,7 @@ fn charts(table: &Table) -> Result<Vec<(String, Vec<Chart>, u32)>> {
         let series = terrain
             .iter()
             .enumerate()
-            .map(|(i, h)| Series::line(h.as_str(), envelope(s, col(h).unwrap_or(&[])), i))
+            .map(|(i, h)| Series::line(h.as_str(), thinned(s, col(h).unwrap_or(&[])), i))
             .collect();
         figures.push((
             "Terrain under the tracks".to_string(),
@@ -401,7 +381,7 @@ fn charts(table: &Table) -> Result<Vec<(String, Vec<Chart>, u32)>> {
             title: "Hull heave".into(),
             x_label: "time (s)".into(),
             y_label: "hull_z (m)".into(),
-            series: vec![Series::line("hull_z", envelope(t, col("hull_z")?), 0)],
+            series: vec![Series::line("hull_z", thinned(t, col("hull_z")?), 0)],
             ..Chart::default()
         });
     }
@@ -411,7 +391,7 @@ fn charts(table: &Table) -> Result<Vec<(String, Vec<Chart>, u32)>> {
         .filter(|(_, c)| table.has(c))
         .map(|(i, c)| {
             let deg: Vec<f64> = col(c).unwrap_or(&[]).iter().map(|r| r.to_degrees()).collect();
-            Series::line(*c, envelope(t, &deg), i + 1)
+            Series::line(*c, thinned(t, &deg), i + 1)
         })
         .collect();
     if !angles.is_empty() {
@@ -435,7 +415,7 @@ fn charts(table: &Table) -> Result<Vec<(String, Vec<Chart>, u32)>> {
             title: format!("Seat {c}"),
             x_label: "time (s)".into(),
             y_label: format!("{c} (m/s²)"),
-            series: vec![Series::line(*c, envelope(t, col(c).unwrap_or(&[])), i)],
+            series: vec![Series::line(*c, thinned(t, col(c).unwrap_or(&[])), i)],
             ..Chart::default()
         })
         .collect();
@@ -460,7 +440,7 @@ fn charts(table: &Table) -> Result<Vec<(String, Vec<Chart>, u32)>> {
         .enumerate()
         .map(|(i, h)| {
             let label = h.trim_start_matches('w').trim_end_matches("_travel");
-            Series::line(label, envelope(t, col(h).unwrap_or(&[])), i)
+            Series::line(label, thinned(t, col(h).unwrap_or(&[])), i)
         })
         .collect();
     if !travel.is_empty() {
@@ -621,17 +601,6 @@ mod tests {
         assert_eq!(Rating::of(0.4, EU_ACTION_A8, EU_LIMIT_A8), Rating::Green);
         assert_eq!(Rating::of(0.7, EU_ACTION_A8, EU_LIMIT_A8), Rating::Amber);
         assert_eq!(Rating::of(1.2, EU_ACTION_A8, EU_LIMIT_A8), Rating::Red);
-    }
-
-    #[test]
-    fn envelope_keeps_the_extremes_and_bounds_the_points() {
-        let x: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
-        let mut y = vec![0.0; x.len()];
-        y[54_321] = 7.0;
-        y[12_345] = -3.0;
-        let e = envelope(&x, &y);
-        assert!(e.len() <= PLOT_POINTS);
-        assert!(e.contains(&(54_321.0, 7.0)) && e.contains(&(12_345.0, -3.0)));
     }
 
     #[test]

@@ -367,6 +367,7 @@ pub(crate) struct Model {
     /// The same road wheels in lane layout, for the force passes.
     road_wheels: RoadWheels,
     /// Whether the processor runs the road-wheel passes 4-wide (AVX; same bits as 2-wide).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide_lanes: bool,
     hull_wheels: [HullWheel; HULL_WHEELS],
     pub hull_mass: f64,

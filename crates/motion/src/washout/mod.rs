@@ -16,18 +16,19 @@ pub use params::{
     TranslationalChannels, TranslationalFile, TranslationalOrder, WashoutError, WashoutFile, WashoutParams,
 };
 
-use crate::filters::{AnalogSection, Cascade};
 use crate::limiting::soft_saturate;
 use crate::pose::{mat_vec, rotation_zyx, Pose};
+use numerics::sos::{AnalogSection, FixedCascade};
 
 /// The washout filters' state, one step per sample. Its output is the raw (unlimited) pose.
 #[derive(Debug, Clone, Copy)]
 pub struct Washout {
     params: WashoutParams,
     dt: f64,
-    translational: [Cascade; 3],
-    tilt_low_pass: [Cascade; 2],
-    rotational: [Cascade; 3],
+    /// Second order: one section; third order: two.
+    translational: [FixedCascade<2>; 3],
+    tilt_low_pass: [FixedCascade<1>; 2],
+    rotational: [FixedCascade<1>; 3],
     /// rad, tilt angles (roll, pitch) after the rate limit.
     tilt: [f64; 2],
     /// sin of the largest tilt angle, and the largest tilt change per step (rad): constants of
@@ -59,26 +60,32 @@ impl Washout {
             });
         }
         let t = &params.translational;
+        let rate_hz = 1.0 / dt;
         let translational = [0, 1, 2].map(|i| {
             let c = t.get(i);
             match params.translational_order {
-                TranslationalOrder::Second => {
-                    Cascade::new(&[AnalogSection::double_integrated_high_pass2(c.omega, c.zeta)], dt)
-                }
-                TranslationalOrder::Third => Cascade::new(
+                TranslationalOrder::Second => FixedCascade::from_analog(
+                    &[AnalogSection::double_integrated_high_pass2(c.omega, c.zeta)],
+                    rate_hz,
+                ),
+                TranslationalOrder::Third => FixedCascade::from_analog(
                     &[
                         AnalogSection::double_integrated_high_pass2(c.omega, c.zeta),
                         AnalogSection::high_pass1(c.omega_b),
                     ],
-                    dt,
+                    rate_hz,
                 ),
             }
         });
-        let tilt_low_pass = [0, 1]
-            .map(|_| Cascade::new(&[AnalogSection::low_pass2(params.tilt.omega, params.tilt.zeta)], dt));
+        let tilt_low_pass = [0, 1].map(|_| {
+            FixedCascade::from_analog(
+                &[AnalogSection::low_pass2(params.tilt.omega, params.tilt.zeta)],
+                rate_hz,
+            )
+        });
         let rotational = [0, 1, 2].map(|i| {
             let c = params.rotational.get(i);
-            Cascade::new(&[AnalogSection::band_pass2(c.omega, c.zeta)], dt)
+            FixedCascade::from_analog(&[AnalogSection::band_pass2(c.omega, c.zeta)], rate_hz)
         });
         let max_tilt_sin = params.tilt.max_angle.sin();
         let max_tilt_step = params.tilt.rate_limit * dt;
@@ -104,9 +111,9 @@ impl Washout {
 
     /// Back to neutral with the filters at rest.
     pub fn reset(&mut self) {
-        self.translational.iter_mut().for_each(Cascade::reset);
-        self.tilt_low_pass.iter_mut().for_each(Cascade::reset);
-        self.rotational.iter_mut().for_each(Cascade::reset);
+        self.translational.iter_mut().for_each(FixedCascade::reset);
+        self.tilt_low_pass.iter_mut().for_each(FixedCascade::reset);
+        self.rotational.iter_mut().for_each(FixedCascade::reset);
         self.tilt = [0.0; 2];
     }
 
@@ -138,12 +145,12 @@ impl Washout {
         let demand = [a[0], a[1], a[2] - g];
         let mut translation = [0.0; 3];
         for i in 0..3 {
-            translation[i] = self.translational[i].step(demand[i]);
+            translation[i] = self.translational[i].process(demand[i]);
         }
         // Tilt coordination: the sustained part of f_x, f_y through gravity.
         let max_sin = self.max_tilt_sin;
-        let fx = self.tilt_low_pass[1].step(f[0]);
-        let fy = self.tilt_low_pass[0].step(f[1]);
+        let fx = self.tilt_low_pass[1].process(f[0]);
+        let fy = self.tilt_low_pass[0].process(f[1]);
         // Roll φ gives f_y = g·sin φ; pitch θ gives f_x = −g·sin θ (θ > 0 is nose down).
         let wanted = [(fy / g).clamp(-max_sin, max_sin).asin(), -(fx / g).clamp(-max_sin, max_sin).asin()];
         let mut tilt_limited = (fy / g).abs() > max_sin || (fx / g).abs() > max_sin;
@@ -158,7 +165,7 @@ impl Washout {
         for i in 0..3 {
             let c = p.rotational.get(i);
             let w = c.gain * soft_saturate(angular_velocity[i], -c.input_limit, c.input_limit, c.input_knee);
-            rotation[i] = self.rotational[i].step(w);
+            rotation[i] = self.rotational[i].process(w);
         }
         let pose = Pose {
             surge: translation[0],

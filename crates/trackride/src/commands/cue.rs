@@ -18,7 +18,7 @@ use serde_json::json;
 use crate::commands::platform::platform_preset;
 use crate::error::usage;
 use crate::output::{check_output_path, write_atomic, write_json, AtomicFile};
-use crate::plot::{render_svg, Chart, Series};
+use crate::plot::{render_svg, thin, Chart, Series, LINE_POINTS};
 use crate::progress;
 use crate::table::Table;
 
@@ -183,9 +183,9 @@ fn finite_or_null(x: f64) -> serde_json::Value {
     }
 }
 
-fn decimated(t: &[f64], y: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
-    let stride = (t.len() / 4000).max(1);
-    (0..t.len()).step_by(stride).map(|i| (t[i], y(i))).collect()
+/// Sample `i` of a signal against `t[i]`, thinned for plotting with the peaks kept.
+fn against_time(t: &[f64], y: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
+    thin((0..t.len()).map(|i| (t[i], y(i))), LINE_POINTS)
 }
 
 fn plot(
@@ -199,19 +199,19 @@ fn plot(
     let (pf, _) = fidelity::delivered_signals(poses, dt, gravity);
     let names = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
     let translation =
-        (0..3).map(|k| Series::line(names[k], decimated(t, |i| poses[i].to_array()[k]), k)).collect();
+        (0..3).map(|k| Series::line(names[k], against_time(t, |i| poses[i].to_array()[k]), k)).collect();
     let rotation = (3..6)
-        .map(|k| Series::line(names[k], decimated(t, |i| poses[i].to_array()[k].to_degrees()), k))
+        .map(|k| Series::line(names[k], against_time(t, |i| poses[i].to_array()[k].to_degrees()), k))
         .collect();
     let leg_series =
-        (0..6).map(|k| Series::line(format!("l{}", k + 1), decimated(t, |i| legs[i][k]), k)).collect();
+        (0..6).map(|k| Series::line(format!("l{}", k + 1), against_time(t, |i| legs[i][k]), k)).collect();
     let compare = |k: usize, label: &str| Chart {
         title: format!("specific force {label}: vehicle vs platform"),
         x_label: "t (s)".into(),
         y_label: format!("{label} (m/s²)"),
         series: vec![
-            Series::line("vehicle", decimated(t, |i| s.specific_force[k][i]), 0),
-            Series::line("platform", decimated(t, |i| pf[k][i]), 1),
+            Series::line("vehicle", against_time(t, |i| s.specific_force[k][i]), 0),
+            Series::line("platform", against_time(t, |i| pf[k][i]), 1),
         ],
         ..Default::default()
     };

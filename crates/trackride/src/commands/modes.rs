@@ -4,6 +4,7 @@
 
 use anyhow::Result;
 use serde_json::{json, Value};
+use vehicle::Mode;
 
 use crate::args;
 
@@ -20,84 +21,63 @@ pub struct Args {
     pub json: bool,
 }
 
-/// One mode as printed: the fields of `{"modes": [...]}`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModeRow {
-    pub motion: String,
-    /// Hz.
-    pub natural_frequency_hz: f64,
-    /// Hz; `None` when the mode does not oscillate (damping ratio ≥ 1).
-    pub damped_frequency_hz: Option<f64>,
-    pub damping_ratio: f64,
-    /// Ratio of successive amplitude peaks one damped period apart; `None` when not oscillating.
-    pub decrement: Option<f64>,
-    /// Natural logarithm of the decrement.
-    pub log_decrement: Option<f64>,
-}
-
-impl ModeRow {
-    pub fn to_json(&self) -> Value {
-        json!({
-            "motion": self.motion,
-            "natural_frequency_hz": self.natural_frequency_hz,
-            "damped_frequency_hz": self.damped_frequency_hz,
-            "damping_ratio": self.damping_ratio,
-            "decrement": self.decrement,
-            "log_decrement": self.log_decrement,
-        })
-    }
+/// One mode as an element of `{"modes": [...]}` (issue #4 fixes these keys): the participation
+/// shares are left out, and a non-oscillating mode has `null` damped frequency and decrements.
+pub fn mode_json(m: &Mode) -> Value {
+    json!({
+        "motion": m.motion.as_str(),
+        "natural_frequency_hz": m.natural_frequency_hz,
+        "damped_frequency_hz": m.damped_frequency_hz,
+        "damping_ratio": m.damping_ratio,
+        "decrement": m.decrement,
+        "log_decrement": m.log_decrement,
+    })
 }
 
 pub fn run(args: Args) -> Result<()> {
     let speed_kmh = args::non_negative("--speed", &args.speed)?;
-    let rows = analyse(&args.vehicle, speed_kmh)?;
+    let modes = analyse(&args.vehicle, speed_kmh)?;
     if args.json {
-        let modes: Vec<Value> = rows.iter().map(ModeRow::to_json).collect();
+        let modes: Vec<Value> = modes.iter().map(mode_json).collect();
         crate::output::print_json(&json!({ "modes": modes }))?;
     } else {
-        print!("{}", table(&args.vehicle, speed_kmh, &rows));
+        print!("{}", table(&args.vehicle, speed_kmh, &modes));
     }
     Ok(())
 }
 
 /// The aligned text table of `trackride modes`.
-pub fn table(preset: &str, speed_kmh: f64, rows: &[ModeRow]) -> String {
-    let opt = |v: Option<f64>, digits: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$}"));
+pub fn table(preset: &str, speed_kmh: f64, modes: &[Mode]) -> String {
     let mut out =
         format!("modes of '{preset}' about static equilibrium on flat ground at {speed_kmh} km/h\n");
     out.push_str(&format!(
         "{:<4} {:<18} {:>10} {:>10} {:>8} {:>10} {:>10}\n",
         "#", "motion", "f_n (Hz)", "f_d (Hz)", "zeta", "decrement", "log dec"
     ));
-    for (i, r) in rows.iter().enumerate() {
-        out.push_str(&format!(
-            "{:<4} {:<18} {:>10.3} {:>10} {:>8.3} {:>10} {:>10}\n",
-            i + 1,
-            r.motion,
-            r.natural_frequency_hz,
-            opt(r.damped_frequency_hz, 3),
-            r.damping_ratio,
-            opt(r.decrement, 3),
-            opt(r.log_decrement, 3)
-        ));
+    for (i, m) in modes.iter().enumerate() {
+        out.push_str(&table_row(i + 1, m));
     }
     out
 }
 
+/// One line of the table, numbered from 1; `-` where a mode does not oscillate.
+fn table_row(number: usize, m: &Mode) -> String {
+    let opt = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"));
+    format!(
+        "{:<4} {:<18} {:>10.3} {:>10} {:>8.3} {:>10} {:>10}\n",
+        number,
+        m.motion.as_str(),
+        m.natural_frequency_hz,
+        opt(m.damped_frequency_hz),
+        m.damping_ratio,
+        opt(m.decrement),
+        opt(m.log_decrement)
+    )
+}
+
 /// The modes of a preset at `speed_kmh`.
-pub fn analyse(preset_name: &str, speed_kmh: f64) -> Result<Vec<ModeRow>> {
+pub fn analyse(preset_name: &str, speed_kmh: f64) -> Result<Vec<Mode>> {
     let params = crate::args::vehicle_preset("--vehicle", preset_name)?;
-    let modes = vehicle::modes::analyse(&params, speed_kmh / 3.6)
-        .map_err(|e| anyhow::anyhow!("modal analysis of '{preset_name}': {e}"))?;
-    Ok(modes
-        .into_iter()
-        .map(|m| ModeRow {
-            motion: m.motion.to_string(),
-            natural_frequency_hz: m.natural_frequency_hz,
-            damped_frequency_hz: m.damped_frequency_hz,
-            damping_ratio: m.damping_ratio,
-            decrement: m.decrement,
-            log_decrement: m.log_decrement,
-        })
-        .collect())
+    vehicle::modes::analyse(&params, speed_kmh / 3.6)
+        .map_err(|e| anyhow::anyhow!("modal analysis of '{preset_name}': {e}"))
 }

@@ -11,7 +11,7 @@ use terrain::{IsoClass, Profile, RandomProfile, Roughness, TerrainError};
 use crate::args;
 use crate::error::usage;
 use crate::output::{check_output_path, AtomicFile};
-use crate::plot::{render_svg, Chart, Series};
+use crate::plot::{render_svg, thin, Chart, Series, LINE_POINTS};
 
 /// Track gauge of the reference vehicle, m (shared/reference/vehicle-data.md: half-width 1.0795 m).
 const DEFAULT_GAUGE: &str = "2.159";
@@ -276,31 +276,9 @@ fn summary_text(a: &ProfileAnalysis, ds: f64) -> String {
     text
 }
 
-/// At most ~4000 points per line: min and max of each bucket, so peaks survive.
-fn decimated(z: &[f64], ds: f64, s0: f64) -> Vec<(f64, f64)> {
-    let buckets = 2000usize;
-    if z.len() <= 2 * buckets {
-        return z.iter().enumerate().map(|(i, v)| (s0 + i as f64 * ds, *v)).collect();
-    }
-    let per = z.len().div_ceil(buckets);
-    let mut points = Vec::with_capacity(2 * buckets);
-    for (b, chunk) in z.chunks(per).enumerate() {
-        let (mut lo, mut hi) = (0, 0);
-        for (j, v) in chunk.iter().enumerate() {
-            if *v < chunk[lo] {
-                lo = j;
-            }
-            if *v > chunk[hi] {
-                hi = j;
-            }
-        }
-        let mut pair = [lo, hi];
-        pair.sort_unstable();
-        for j in pair {
-            points.push((s0 + (b * per + j) as f64 * ds, chunk[j]));
-        }
-    }
-    points
+/// Elevations against path distance, thinned for plotting with the peaks kept.
+fn against_distance(z: &[f64], ds: f64, s0: f64) -> Vec<(f64, f64)> {
+    thin(z.iter().enumerate().map(|(i, v)| (s0 + i as f64 * ds, *v)), LINE_POINTS)
 }
 
 fn figure(profile: &Profile, analysis: Option<&ProfileAnalysis>, title: &str) -> Result<String> {
@@ -310,8 +288,8 @@ fn figure(profile: &Profile, analysis: Option<&ProfileAnalysis>, title: &str) ->
         x_label: "s (m)".into(),
         y_label: "z (m)".into(),
         series: vec![
-            Series::line("left", decimated(l.samples(), l.spacing(), l.start()), 0),
-            Series::line("right", decimated(r.samples(), r.spacing(), r.start()), 1),
+            Series::line("left", against_distance(l.samples(), l.spacing(), l.start()), 0),
+            Series::line("right", against_distance(r.samples(), r.spacing(), r.start()), 1),
         ],
         ..Default::default()
     }];

@@ -12,7 +12,7 @@ use anyhow::{Context, Result};
 use serde_json::{json, Map, Value};
 
 use crate::output::{write_atomic, AtomicFile};
-use crate::plot::{render_svg, Chart, Series};
+use crate::plot::{render_svg, Chart, Envelope, Series};
 
 /// The first columns of timeseries.csv, fixed by issue 4, in this order.
 pub const BASE_COLUMNS: [&str; 15] = [
@@ -267,69 +267,9 @@ pub fn seat_comfort(
     }
 }
 
-/// A min/max envelope of a channel over a bounded number of buckets, for plotting: memory does
-/// not grow with the run, and peaks survive the decimation.
-#[derive(Debug, Clone)]
-pub struct Envelope {
-    bucket: u64,
-    in_bucket: u64,
-    lo: (f64, f64),
-    hi: (f64, f64),
-    points: Vec<(f64, f64)>,
-}
-
-/// Buckets per plotted channel (two points each).
-pub const PLOT_BUCKETS: u64 = 1500;
-
-impl Envelope {
-    pub fn new(total_rows: u64) -> Self {
-        let bucket = total_rows.div_ceil(PLOT_BUCKETS).max(1);
-        Self {
-            bucket,
-            in_bucket: 0,
-            lo: (0.0, f64::INFINITY),
-            hi: (0.0, f64::NEG_INFINITY),
-            points: Vec::with_capacity(2 * PLOT_BUCKETS as usize + 2),
-        }
-    }
-
-    #[inline]
-    pub fn push(&mut self, t: f64, y: f64) {
-        if self.bucket == 1 {
-            self.points.push((t, y));
-            return;
-        }
-        if y < self.lo.1 {
-            self.lo = (t, y);
-        }
-        if y > self.hi.1 {
-            self.hi = (t, y);
-        }
-        self.in_bucket += 1;
-        if self.in_bucket == self.bucket {
-            self.flush();
-        }
-    }
-
-    fn flush(&mut self) {
-        if self.in_bucket == 0 {
-            return;
-        }
-        let (a, b) = if self.lo.0 <= self.hi.0 { (self.lo, self.hi) } else { (self.hi, self.lo) };
-        self.points.push(a);
-        if b != a {
-            self.points.push(b);
-        }
-        self.in_bucket = 0;
-        self.lo = (0.0, f64::INFINITY);
-        self.hi = (0.0, f64::NEG_INFINITY);
-    }
-
-    pub fn finish(mut self) -> Vec<(f64, f64)> {
-        self.flush();
-        self.points
-    }
-}
+/// Points per plotted channel; each channel streams into a [`crate::plot::Envelope`], so memory
+/// does not grow with the run and the peaks survive.
+pub const PLOT_POINTS: usize = 3000;
 
 /// Everything a run accumulates from its rows besides the CSV itself.
 pub struct Recorder {
@@ -357,7 +297,7 @@ impl Recorder {
                     || SEAT_CHANNELS.contains(&name.as_str())
                     || (*j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 0)
             })
-            .map(|(j, _)| (j, Envelope::new(total_rows)))
+            .map(|(j, _)| (j, Envelope::new(total_rows as usize, PLOT_POINTS)))
             .collect();
         Self {
             stats: vec![RunningStats::default(); columns.len()],
@@ -526,26 +466,6 @@ mod tests {
         let rms = (xs.iter().map(|x| x * x).sum::<f64>() / 4.0).sqrt();
         assert!((s.rms() - rms).abs() < 1e-15);
         assert!((s.mean() - 0.125).abs() < 1e-15);
-    }
-
-    #[test]
-    fn envelope_is_bounded_and_keeps_the_peaks() {
-        let n = 100_000u64;
-        let mut env = Envelope::new(n);
-        for i in 0..n {
-            let y = if i == 54_321 {
-                7.0
-            } else if i == 777 {
-                -5.0
-            } else {
-                (i as f64 * 0.01).sin()
-            };
-            env.push(i as f64, y);
-        }
-        let points = env.finish();
-        assert!(points.len() <= 2 * PLOT_BUCKETS as usize + 2);
-        assert!(points.contains(&(54_321.0, 7.0)) && points.contains(&(777.0, -5.0)));
-        assert!(points.windows(2).all(|w| w[0].0 < w[1].0), "time order kept");
     }
 
     #[test]
