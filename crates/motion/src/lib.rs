@@ -18,7 +18,7 @@
 //! // One second of a 1 m/s² forward acceleration at 1 kHz.
 //! for _ in 0..1000 {
 //!     let command = cueing.step([1.0, 0.0, 9.80665], [0.0; 3]);
-//!     assert!(command.legs.iter().all(|&l| l >= platform.hexapod.params.leg_min));
+//!     assert!(command.legs.iter().all(|&l| l >= platform.hexapod.params().leg_min));
 //! }
 //! ```
 

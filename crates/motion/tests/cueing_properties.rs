@@ -53,7 +53,7 @@ proptest! {
         let dt = 1.0 / rate;
         let mut cueing = Cueing::new(&platform, washout, LimiterParams::default(), dt).unwrap();
         let lim = platform.limits;
-        let hp = platform.hexapod.params;
+        let hp = *platform.hexapod.params();
         let (mut prev, mut prev_v) = ([0.0; 6], [0.0; 6]);
         let tol = 1e-9;
         for (f_dev, w, count) in levels {

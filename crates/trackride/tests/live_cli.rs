@@ -67,7 +67,7 @@ fn collect(socket: &UdpSocket, limit: Duration) -> Vec<(Instant, PlatformPacket)
 fn check_packets(packets: &[(Instant, PlatformPacket)]) {
     let platform = motion::presets::default_platform();
     let limits = platform.limits;
-    let geometry = platform.hexapod.params;
+    let geometry = *platform.hexapod.params();
     assert!(!packets.is_empty(), "no packets");
     for (k, (_, p)) in packets.iter().enumerate() {
         assert_eq!(p.sequence as usize, k, "sequence gap or reorder at packet {k}");

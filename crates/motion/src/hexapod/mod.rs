@@ -119,12 +119,10 @@ impl GeometryParams {
 /// A hexapod ready for kinematics: joint coordinates computed once.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hexapod {
-    pub params: GeometryParams,
-    /// m, base joints in the base frame (z = 0).
-    pub base_joints: [[f64; 3]; 6],
-    /// m, platform joints in the platform frame (z = 0), whose origin sits at
-    /// (0, 0, neutral_height) in the base frame at the neutral pose.
-    pub platform_joints: [[f64; 3]; 6],
+    // private, with getters: the joints and the cached constants below derive from `params`
+    params: GeometryParams,
+    base_joints: [[f64; 3]; 6],
+    platform_joints: [[f64; 3]; 6],
     /// (sin, cos) of `params.max_base_joint_angle` and `params.max_platform_joint_angle`, so
     /// the workspace checks compare cosines instead of taking twelve arc cosines per pose.
     max_joint_angle_sin_cos: [(f64, f64); 2],
@@ -134,6 +132,22 @@ pub struct Hexapod {
 }
 
 impl Hexapod {
+    /// The geometry it was built from.
+    pub fn params(&self) -> &GeometryParams {
+        &self.params
+    }
+
+    /// m, base joints in the base frame (z = 0).
+    pub fn base_joints(&self) -> &[[f64; 3]; 6] {
+        &self.base_joints
+    }
+
+    /// m, platform joints in the platform frame (z = 0), whose origin sits at
+    /// (0, 0, neutral_height) in the base frame at the neutral pose.
+    pub fn platform_joints(&self) -> &[[f64; 3]; 6] {
+        &self.platform_joints
+    }
+
     pub fn new(params: GeometryParams) -> Result<Self, HexapodError> {
         params.validate()?;
         Ok(Self::from_params_unchecked(params))

@@ -72,11 +72,11 @@ pub fn run(cmd: PlatformCommand) -> Result<()> {
             if json {
                 let value = json!({
                     "platform": p.name,
-                    "base_joints": h.base_joints,
-                    "platform_joints": h.platform_joints,
-                    "leg_min": h.params.leg_min,
-                    "leg_max": h.params.leg_max,
-                    "neutral_height": h.params.neutral_height,
+                    "base_joints": h.base_joints(),
+                    "platform_joints": h.platform_joints(),
+                    "leg_min": h.params().leg_min,
+                    "leg_max": h.params().leg_max,
+                    "neutral_height": h.params().neutral_height,
                     "neutral_leg_length": h.neutral_leg_lengths()[0],
                     "limits": p.limits,
                 });
@@ -85,15 +85,15 @@ pub fn run(cmd: PlatformCommand) -> Result<()> {
                 println!("platform {}: {}", p.name, p.description);
                 println!(
                     "neutral height {:.4} m, legs {:.4}..{:.4} m (neutral {:.4} m)",
-                    h.params.neutral_height,
-                    h.params.leg_min,
-                    h.params.leg_max,
+                    h.params().neutral_height,
+                    h.params().leg_min,
+                    h.params().leg_max,
                     h.neutral_leg_lengths()[0]
                 );
                 println!("leg  base_x   base_y   base_z   plat_x   plat_y   plat_z  (m)");
                 for i in 0..6 {
-                    let b = h.base_joints[i];
-                    let q = h.platform_joints[i];
+                    let b = h.base_joints()[i];
+                    let q = h.platform_joints()[i];
                     println!(
                         "{:>3} {:8.4} {:8.4} {:8.4} {:8.4} {:8.4} {:8.4}",
                         i + 1,

@@ -9,7 +9,8 @@
 //! `lanes_match_the_scalar_laws` test holds the two together).
 //!
 //! Lanes past the last wheel carry zero arm length, stiffness, radius and inverse mass, so they
-//! compute exact zeros and contribute nothing to the sums.
+//! compute finite values, and a presence of 0 keeps their pad force out of the sums whatever
+//! ground they are given.
 
 use nalgebra::Matrix3;
 use numerics::lanes::{F64x4, LANES};
@@ -24,7 +25,7 @@ const GROUPS: usize = MAX_WHEELS / LANES;
 const _: () = assert!(GROUPS * LANES == MAX_WHEELS, "MAX_WHEELS must fill whole lane groups");
 
 /// |x| below which [`asin_series`] is exact to rounding (remainder < 63/2816·x¹¹ < 1e-16).
-pub(crate) const ASIN_SERIES_LIMIT: f64 = 0.05;
+const ASIN_SERIES_LIMIT: f64 = 0.05;
 
 /// asin(x) by its Maclaurin series through x⁹, for |x| < [`ASIN_SERIES_LIMIT`].
 #[inline(always)]
