@@ -49,7 +49,7 @@ pub const HEADING_GAIN: f64 = 4.0;
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
-    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 1350× real time on the
+    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 1400–1600× real time on the
     /// default scenario, docs/vehicle-model.md "Performance").
     #[default]
     SemiImplicitEuler,
@@ -254,10 +254,11 @@ struct HullWheel {
 
 #[derive(Debug, Clone, Copy)]
 struct Engine {
-    mount: Vector3<f64>,
     omega: f64,
     force: f64,
-    moment: f64,
+    /// N·m per unit phase: the force's moment about the COM from the mount plus the engine's
+    /// own rolling moment, hull frame.
+    moment_per_phase: Vector3<f64>,
     /// The run's time step (s) and sinc(ω·dt/2) for it, so a step's mean costs one sine.
     step_sinc: (f64, f64),
 }
@@ -345,17 +346,22 @@ impl ContactSums {
     /// shared in proportion to the normal loads.
     #[inline]
     fn tangential(&self, traction: f64, side: f64, ex: f64, ey: f64) -> (Vector3<f64>, Vector3<f64>) {
+        // the cross products with h = (ex, ey, 0) and l = (−ey, ex, 0) written out: their zero
+        // components cost nothing
         let per_load = 1.0 / self.normal;
-        let heading = Vector3::new(ex, ey, 0.0);
-        let lateral = Vector3::new(-ey, ex, 0.0);
         let k = traction * per_load;
-        let along_track =
-            Vector3::new(ex * self.traction_weight, ey * self.traction_weight, self.traction_rise);
-        let along_track_moment = self.traction_point.cross(&heading)
-            + Vector3::new(self.traction_rise_point.0, -self.traction_rise_point.1, 0.0);
-        let force = along_track * k - heading * self.slope_load + lateral * side;
-        let moment = along_track_moment * k - self.slope_load_point.cross(&heading)
-            + self.load_point.cross(&lateral) * (side * per_load);
+        let side_per_load = side * per_load;
+        let along = k * self.traction_weight - self.slope_load;
+        let force = Vector3::new(along * ex - side * ey, along * ey + side * ex, k * self.traction_rise);
+        let (tp, sp, lp) = (&self.traction_point, &self.slope_load_point, &self.load_point);
+        let (rise_py, rise_px) = self.traction_rise_point;
+        // k·(p_a × h + Σaσ·(p_y, −p_x, 0)) − p_s × h + (S/N)·(p_n × l)
+        let z_lever = k * tp.z - sp.z;
+        let moment = Vector3::new(
+            k * rise_py - z_lever * ey - side_per_load * lp.z * ex,
+            z_lever * ex - k * rise_px - side_per_load * lp.z * ey,
+            k * (tp.x * ey - tp.y * ex) - (sp.x * ey - sp.y * ex) + side_per_load * (lp.x * ex + lp.y * ey),
+        );
         (force, moment)
     }
 }
@@ -517,12 +523,15 @@ impl Model {
                 }
             }
         }
-        let engine = vehicle.engine.map(|e| Engine {
-            mount: Vector3::from(e.mount) - com,
-            omega: 2.0 * std::f64::consts::PI * e.firing_frequency(),
-            force: e.force_amplitude,
-            moment: e.moment_amplitude,
-            step_sinc: (0.0, 1.0),
+        let engine = vehicle.engine.map(|e| {
+            let mount = Vector3::from(e.mount) - com;
+            Engine {
+                omega: 2.0 * std::f64::consts::PI * e.firing_frequency(),
+                force: e.force_amplitude,
+                moment_per_phase: mount.cross(&Vector3::new(0.0, 0.0, e.force_amplitude))
+                    + Vector3::new(e.moment_amplitude, 0.0, 0.0),
+                step_sinc: (0.0, 1.0),
+            }
         });
         let path = Path::new(&manoeuvre.curvature);
         let straight = path.is_straight();
@@ -779,12 +788,14 @@ impl Model {
                 self.inertia[(2, 2)] * (YAW_RATE_GAIN * (kappa * v_fwd - w.z) + HEADING_GAIN * heading_error);
         }
 
-        // recoil, blast: hull-frame pulses averaged over the step
+        // hull-frame loads: their moments stay in the hull frame, where the moment is wanted
+        let mut moment_hull = Vector3::zeros();
+        // recoil, blast: pulses averaged over the step
         for p in self.pulses.iter().filter(|_| loads) {
             let weight = p.weight(t0, t1);
             if weight > 0.0 {
                 force += r * (p.force * weight);
-                moment += r * (p.moment * weight);
+                moment_hull += p.moment * weight;
             }
         }
         if let Some(e) = self.engine.as_ref().filter(|_| loads) {
@@ -795,10 +806,9 @@ impl Model {
             let averaging =
                 if (span - dt).abs() <= 1e-6 * dt { step_sinc } else { sinc(0.5 * e.omega * span) };
             let phase = (0.5 * e.omega * (t0 + t1)).sin() * averaging;
-            let f = Vector3::new(0.0, 0.0, e.force * phase);
-            let mb = e.mount.cross(&f) + Vector3::new(e.moment * phase, 0.0, 0.0);
-            force += r * f;
-            moment += r * mb;
+            // the force along the hull's z axis
+            force += r.column(2) * (e.force * phase);
+            moment_hull += e.moment_per_phase * phase;
         }
 
         out.accel = Vector3::new(
@@ -806,7 +816,7 @@ impl Model {
             force.y / self.horizontal_mass,
             force.z / self.hull_mass,
         );
-        let moment_body = r.transpose() * moment;
+        let moment_body = r.transpose() * moment + moment_hull;
         let spin = self.inertia * st.omega;
         out.alpha = self.inertia_inv * (moment_body - st.omega.cross(&spin));
         out.s_dot = v_fwd;
@@ -1292,6 +1302,37 @@ mod tests {
             }
         }
         assert!(worst < 1e-12, "arm angle error {worst} rad");
+    }
+
+    /// The sums carry exactly the per-contact forces their definition gives: traction T·n_k/N
+    /// along the track (ex, ey, σ_k)/√(1 + σ_k²), −σ_k·n_k along the heading and side force
+    /// S·n_k/N along the lateral, each acting at its contact point.
+    #[test]
+    fn contact_sums_give_the_per_contact_forces() {
+        let contacts = [
+            (3.0e4, 0.1, Vector3::new(2.0, 1.2, -1.1)),
+            (5.0e4, -0.2, Vector3::new(-1.5, 1.2, -1.0)),
+            (1.0e4, 0.0, Vector3::new(0.5, -1.2, -1.2)),
+            (0.0, 0.3, Vector3::new(-2.5, -1.2, -0.9)),
+        ];
+        let (ex, ey) = (0.8, 0.6);
+        let (traction, side) = (2.0e4, -5.0e3);
+        let mut sums = ContactSums::default();
+        for &(n, sigma, p) in &contacts {
+            sums.add(n, sigma, p);
+        }
+        let (force, moment) = sums.tangential(traction, side, ex, ey);
+        let total: f64 = contacts.iter().map(|c| c.0).sum();
+        let (mut force_ref, mut moment_ref) = (Vector3::zeros(), Vector3::zeros());
+        for &(n, sigma, p) in &contacts {
+            let along_track = Vector3::new(ex, ey, sigma) / (1.0 + sigma * sigma).sqrt();
+            let f = along_track * (traction * n / total) - Vector3::new(ex, ey, 0.0) * (sigma * n)
+                + Vector3::new(-ey, ex, 0.0) * (side * n / total);
+            force_ref += f;
+            moment_ref += p.cross(&f);
+        }
+        assert!((force - force_ref).norm() < 1e-9 * force_ref.norm(), "{force} vs {force_ref}");
+        assert!((moment - moment_ref).norm() < 1e-9 * moment_ref.norm(), "{moment} vs {moment_ref}");
     }
 
     /// `vehicle` at 10 m/s over two superposed sines (±13 cm), with the lane width given.
