@@ -87,9 +87,20 @@ pub(crate) fn quaternion_from_euler(roll: f64, pitch: f64, yaw: f64) -> Quaterni
 /// Roll, pitch, yaw (Z-Y-X) of a rotation matrix (rad).
 pub(crate) fn euler_zyx(r: &Matrix3<f64>) -> (f64, f64, f64) {
     let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-    let roll = r[(2, 1)].atan2(r[(2, 2)]);
-    let yaw = r[(1, 0)].atan2(r[(0, 0)]);
+    let roll = angle_of(r[(2, 1)], r[(2, 2)]);
+    let yaw = angle_of(r[(1, 0)], r[(0, 0)]);
     (roll, pitch, yaw)
+}
+
+/// atan2(y, x), by the cheaper atan(y/x) where x > 0 (the hull upright, heading within ±90°),
+/// where the two agree to an ulp.
+#[inline]
+fn angle_of(y: f64, x: f64) -> f64 {
+    if x > 0.0 {
+        (y / x).atan()
+    } else {
+        y.atan2(x)
+    }
 }
 
 /// q ⊗ exp(ω·dt/2): advances the attitude by a body-frame rotation vector `phi` = ω·dt.
@@ -119,6 +130,22 @@ pub(crate) fn rotate_by_body_vector(q: &Quaternion<f64>, phi: &Vector3<f64>) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn angle_of_is_atan2_in_every_quadrant() {
+        for i in 0..720 {
+            let a = -std::f64::consts::PI + (i as f64 + 0.5) * std::f64::consts::PI / 360.0;
+            for radius in [1e-3, 0.7, 1.0, 25.0] {
+                let (y, x) = (radius * a.sin(), radius * a.cos());
+                let (ours, reference) = (angle_of(y, x), y.atan2(x));
+                assert!((ours - reference).abs() <= 4.0 * f64::EPSILON * reference.abs().max(1.0), "{a}");
+            }
+        }
+        // a turned-round, rolled-over hull still reads back
+        let q = quaternion_from_euler(2.8, 0.4, -2.5);
+        let (r, p, y) = euler_zyx(&rotation(&q));
+        assert!((r - 2.8).abs() < 1e-12 && (p - 0.4).abs() < 1e-12 && (y + 2.5).abs() < 1e-12);
+    }
 
     #[test]
     fn euler_round_trip_and_pitch_sign() {
