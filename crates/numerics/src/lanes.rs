@@ -20,6 +20,38 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
+/// What code generic over its number type needs of it, so one definition runs on one value
+/// (`f64`) or on four lanes ([`F64x4`]) with the same operations.
+pub trait Lane:
+    Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
+{
+    /// `value` in every lane.
+    fn splat(value: f64) -> Self;
+    fn sqrt(self) -> Self;
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        value
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+}
+
+impl Lane for F64x4 {
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        F64x4::splat(value)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F64x4::sqrt(self)
+    }
+}
+
 /// Lanes in one [`F64x4`].
 pub const LANES: usize = 4;
 

@@ -27,7 +27,6 @@ use crate::hull::{euler_zyx, inertia_matrix, quaternion_from_euler, rotate_by_bo
 use crate::loads::{self, Pulse};
 use crate::manoeuvre::{Event, Manoeuvre, Path, SPEED_COMMAND_TIME_CONSTANT};
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE};
-use numerics::lanes::F64x4;
 
 use crate::running_gear::road_wheels::{ArmPass, HullPose, LaneSums, RoadWheels};
 use crate::running_gear::{RoadWheelStationParams, TrackParams};
@@ -269,100 +268,6 @@ fn sinc(x: f64) -> f64 {
         x.sin() / x
     } else {
         1.0 - x * x / 6.0
-    }
-}
-
-/// Sums over the ground contacts of one evaluation, from which the tangential forces follow
-/// without a second pass. Contact k (normal load n_k, ground slope σ_k, point p_k relative to the
-/// COM) carries traction `T·n_k/N` along the track, `(ex, ey, σ_k)/√(1 + σ_k²)`, a slope term
-/// `−σ_k·n_k` along the heading `h = (ex, ey, 0)`, and side force `S·n_k/N` along
-/// `l = (−ey, ex, 0)`. With `a_k = n_k/√(1 + σ_k²)`, the traction's force is
-/// `(T/N)·(Σa·h + Σaσ·ẑ)` and its moment `(T/N)·(Σa·p × h + Σaσ·(p_y, −p_x, 0))`, so a handful
-/// of scalar and vector sums carry every contact.
-#[derive(Debug, Clone, Copy, Default)]
-struct ContactSums {
-    /// N, Σ n_k.
-    normal: f64,
-    /// Σ a_k.
-    traction_weight: f64,
-    /// Σ a_k·σ_k.
-    traction_rise: f64,
-    /// Σ a_k·p_k.
-    traction_point: Vector3<f64>,
-    /// Σ a_k·σ_k·(p_y, p_x).
-    traction_rise_point: (f64, f64),
-    /// Σ σ_k·n_k.
-    slope_load: f64,
-    /// Σ σ_k·n_k·p_k.
-    slope_load_point: Vector3<f64>,
-    /// Σ n_k·p_k.
-    load_point: Vector3<f64>,
-}
-
-impl ContactSums {
-    /// The road wheels' sums folded from their lanes: the suspension's vertical force and its
-    /// moments about x and y on the hull, and the contact sums.
-    #[inline]
-    fn from_lanes(l: &LaneSums) -> ([f64; 3], Self) {
-        let sums = |a, b, c, d| F64x4::horizontal_sums(a, b, c, d).to_array();
-        let [fz, mx, my, normal] = sums(l.hull_force_z, l.hull_moment_x, l.hull_moment_y, l.normal);
-        let [weight, rise, rise_py, rise_px] =
-            sums(l.traction_weight, l.traction_rise, l.traction_rise_point.0, l.traction_rise_point.1);
-        let [tx, ty, tz, slope] =
-            sums(l.traction_point[0], l.traction_point[1], l.traction_point[2], l.slope_load);
-        let [sx, sy, sz, lx] =
-            sums(l.slope_load_point[0], l.slope_load_point[1], l.slope_load_point[2], l.load_point[0]);
-        let [ly, lz, _, _] = sums(l.load_point[1], l.load_point[2], F64x4::splat(0.0), F64x4::splat(0.0));
-        let contacts = ContactSums {
-            normal,
-            traction_weight: weight,
-            traction_rise: rise,
-            traction_point: Vector3::new(tx, ty, tz),
-            traction_rise_point: (rise_py, rise_px),
-            slope_load: slope,
-            slope_load_point: Vector3::new(sx, sy, sz),
-            load_point: Vector3::new(lx, ly, lz),
-        };
-        ([fz, mx, my], contacts)
-    }
-
-    #[inline]
-    fn add(&mut self, normal: f64, slope: f64, point: Vector3<f64>) {
-        let a = normal / (1.0 + slope * slope).sqrt();
-        let a_slope = a * slope;
-        let slope_load = slope * normal;
-        self.normal += normal;
-        self.traction_weight += a;
-        self.traction_rise += a_slope;
-        self.traction_point += point * a;
-        self.traction_rise_point.0 += a_slope * point.y;
-        self.traction_rise_point.1 += a_slope * point.x;
-        self.slope_load += slope_load;
-        self.slope_load_point += point * slope_load;
-        self.load_point += point * normal;
-    }
-
-    /// Force and moment (about the COM) of traction `traction` and side force `side` (N),
-    /// shared in proportion to the normal loads.
-    #[inline]
-    fn tangential(&self, traction: f64, side: f64, ex: f64, ey: f64) -> (Vector3<f64>, Vector3<f64>) {
-        // the cross products with h = (ex, ey, 0) and l = (−ey, ex, 0) written out: their zero
-        // components cost nothing
-        let per_load = 1.0 / self.normal;
-        let k = traction * per_load;
-        let side_per_load = side * per_load;
-        let along = k * self.traction_weight - self.slope_load;
-        let force = Vector3::new(along * ex - side * ey, along * ey + side * ex, k * self.traction_rise);
-        let (tp, sp, lp) = (&self.traction_point, &self.slope_load_point, &self.load_point);
-        let (rise_py, rise_px) = self.traction_rise_point;
-        // k·(p_a × h + Σaσ·(p_y, −p_x, 0)) − p_s × h + (S/N)·(p_n × l)
-        let z_lever = k * tp.z - sp.z;
-        let moment = Vector3::new(
-            k * rise_py - z_lever * ey - side_per_load * lp.z * ex,
-            z_lever * ex - k * rise_px - side_per_load * lp.z * ey,
-            k * (tp.x * ey - tp.y * ex) - (sp.x * ey - sp.y * ex) + side_per_load * (lp.x * ex + lp.y * ey),
-        );
-        (force, moment)
     }
 }
 
@@ -724,7 +629,7 @@ impl Model {
             v_fwd,
         };
         let wheel_sums = self.road_wheel_forces(&hull, st, arms, out);
-        let (hull_force, mut contacts) = ContactSums::from_lanes(&wheel_sums);
+        let (hull_force, mut contacts) = wheel_sums.fold();
         let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + hull_force[0]);
         let mut moment = Vector3::new(hull_force[1], hull_force[2], 0.0);
         let pad = &self.track;
@@ -747,7 +652,7 @@ impl Model {
                     force.z += fc;
                     moment.x += p.y * fc;
                     moment.y -= p.x * fc;
-                    contacts.add(fc, sigma, p);
+                    contacts.add(fc, sigma, [p.x, p.y, p.z]);
                 }
             }
         }
@@ -1302,37 +1207,6 @@ mod tests {
             }
         }
         assert!(worst < 1e-12, "arm angle error {worst} rad");
-    }
-
-    /// The sums carry exactly the per-contact forces their definition gives: traction T·n_k/N
-    /// along the track (ex, ey, σ_k)/√(1 + σ_k²), −σ_k·n_k along the heading and side force
-    /// S·n_k/N along the lateral, each acting at its contact point.
-    #[test]
-    fn contact_sums_give_the_per_contact_forces() {
-        let contacts = [
-            (3.0e4, 0.1, Vector3::new(2.0, 1.2, -1.1)),
-            (5.0e4, -0.2, Vector3::new(-1.5, 1.2, -1.0)),
-            (1.0e4, 0.0, Vector3::new(0.5, -1.2, -1.2)),
-            (0.0, 0.3, Vector3::new(-2.5, -1.2, -0.9)),
-        ];
-        let (ex, ey) = (0.8, 0.6);
-        let (traction, side) = (2.0e4, -5.0e3);
-        let mut sums = ContactSums::default();
-        for &(n, sigma, p) in &contacts {
-            sums.add(n, sigma, p);
-        }
-        let (force, moment) = sums.tangential(traction, side, ex, ey);
-        let total: f64 = contacts.iter().map(|c| c.0).sum();
-        let (mut force_ref, mut moment_ref) = (Vector3::zeros(), Vector3::zeros());
-        for &(n, sigma, p) in &contacts {
-            let along_track = Vector3::new(ex, ey, sigma) / (1.0 + sigma * sigma).sqrt();
-            let f = along_track * (traction * n / total) - Vector3::new(ex, ey, 0.0) * (sigma * n)
-                + Vector3::new(-ey, ex, 0.0) * (side * n / total);
-            force_ref += f;
-            moment_ref += p.cross(&f);
-        }
-        assert!((force - force_ref).norm() < 1e-9 * force_ref.norm(), "{force} vs {force_ref}");
-        assert!((moment - moment_ref).norm() < 1e-9 * moment_ref.norm(), "{moment} vs {moment_ref}");
     }
 
     /// `vehicle` at 10 m/s over two superposed sines (±13 cm), with the lane width given.

@@ -16,7 +16,7 @@ use nalgebra::Matrix3;
 use numerics::lanes::{F64x4, LANES};
 
 use super::road_wheel_station::RoadWheelStationParams;
-use super::track_contact::TrackParams;
+use super::track_contact::{ContactSums, TrackParams};
 use crate::params::GRAVITY;
 use crate::simulation::{Arms, MAX_WHEELS};
 
@@ -103,23 +103,43 @@ pub(crate) struct ArmPass {
 }
 
 /// Sums over the road wheels of the contact pass, lane by lane (folded in a fixed order by
-/// `ContactSums::from_lanes`, so the result does not depend on the instruction set).
+/// [`LaneSums::fold`], so the result does not depend on the instruction set).
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct LaneSums {
     /// N, Σ of the suspension forces on the hull (vertical) and N·m, their moments about x, y.
-    pub hull_force_z: F64x4,
-    pub hull_moment_x: F64x4,
-    pub hull_moment_y: F64x4,
-    /// Σ n, Σ a, Σ aσ, Σ a·p (x, y, z), Σ aσ·p_y, Σ aσ·p_x, Σ σn, Σ σn·p, Σ n·p of
-    /// [`crate::simulation`]'s contact sums.
-    pub normal: F64x4,
-    pub traction_weight: F64x4,
-    pub traction_rise: F64x4,
-    pub traction_point: [F64x4; 3],
-    pub traction_rise_point: (F64x4, F64x4),
-    pub slope_load: F64x4,
-    pub slope_load_point: [F64x4; 3],
-    pub load_point: [F64x4; 3],
+    hull_force_z: F64x4,
+    hull_moment_x: F64x4,
+    hull_moment_y: F64x4,
+    contacts: ContactSums<F64x4>,
+}
+
+impl LaneSums {
+    /// The lanes summed: the suspension's vertical force and its moments about x and y on the
+    /// hull, and the contact sums.
+    #[inline]
+    pub fn fold(&self) -> ([f64; 3], ContactSums<f64>) {
+        let sums = |a, b, c, d| F64x4::horizontal_sums(a, b, c, d).to_array();
+        let c = &self.contacts;
+        let [fz, mx, my, normal] = sums(self.hull_force_z, self.hull_moment_x, self.hull_moment_y, c.normal);
+        let [weight, rise, rise_py, rise_px] =
+            sums(c.traction_weight, c.traction_rise, c.traction_rise_point.0, c.traction_rise_point.1);
+        let [tx, ty, tz, slope] =
+            sums(c.traction_point[0], c.traction_point[1], c.traction_point[2], c.slope_load);
+        let [sx, sy, sz, lx] =
+            sums(c.slope_load_point[0], c.slope_load_point[1], c.slope_load_point[2], c.load_point[0]);
+        let [ly, lz, _, _] = sums(c.load_point[1], c.load_point[2], F64x4::splat(0.0), F64x4::splat(0.0));
+        let contacts = ContactSums {
+            normal,
+            traction_weight: weight,
+            traction_rise: rise,
+            traction_point: [tx, ty, tz],
+            traction_rise_point: (rise_py, rise_px),
+            slope_load: slope,
+            slope_load_point: [sx, sy, sz],
+            load_point: [lx, ly, lz],
+        };
+        ([fz, mx, my], contacts)
+    }
 }
 
 impl RoadWheels {
@@ -299,26 +319,8 @@ impl RoadWheels {
             let fc = penetration.le(zero).select(zero, pushing) * ld(&self.presence);
             ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - GRAVITY).store(wheel_az, at);
             fc.store(ground_force, at);
-            // contact point relative to the COM; a wheel in the air adds exact zeros
-            let pz = wz - hull.z - radius;
-            let a = fc / (1.0 + sigma * sigma).sqrt();
-            let a_slope = a * sigma;
-            let slope_load = sigma * fc;
-            sums.normal += fc;
-            sums.traction_weight += a;
-            sums.traction_rise += a_slope;
-            sums.traction_point[0] += x * a;
-            sums.traction_point[1] += y * a;
-            sums.traction_point[2] += pz * a;
-            sums.traction_rise_point.0 += a_slope * y;
-            sums.traction_rise_point.1 += a_slope * x;
-            sums.slope_load += slope_load;
-            sums.slope_load_point[0] += x * slope_load;
-            sums.slope_load_point[1] += y * slope_load;
-            sums.slope_load_point[2] += pz * slope_load;
-            sums.load_point[0] += x * fc;
-            sums.load_point[1] += y * fc;
-            sums.load_point[2] += pz * fc;
+            // at the contact point relative to the COM; a wheel in the air adds exact zeros
+            sums.contacts.add(fc, sigma, [x, y, wz - hull.z - radius]);
         }
         sums
     }

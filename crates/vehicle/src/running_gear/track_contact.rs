@@ -9,6 +9,8 @@
 //! gradient of the pad's elastic energy, so contact is conservative when undamped. When δ ≤ 0 the
 //! wheel has lifted off.
 
+use nalgebra::Vector3;
+use numerics::lanes::Lane;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{non_negative, positive, VehicleError};
@@ -46,5 +48,120 @@ impl TrackParams {
             return 0.0;
         }
         (self.pad_stiffness * penetration + self.pad_damping * rate).max(0.0)
+    }
+}
+
+/// Sums over the ground contacts of one evaluation, from which the tangential forces follow
+/// without a second pass. Contact k (normal load n_k, ground slope σ_k, point p_k relative to the
+/// COM) carries traction `T·n_k/N` along the track, `(ex, ey, σ_k)/√(1 + σ_k²)`, a slope term
+/// `−σ_k·n_k` along the heading `h = (ex, ey, 0)`, and side force `S·n_k/N` along
+/// `l = (−ey, ex, 0)`. With `a_k = n_k/√(1 + σ_k²)`, the traction's force is
+/// `(T/N)·(Σa·h + Σaσ·ẑ)` and its moment `(T/N)·(Σa·p × h + Σaσ·(p_y, −p_x, 0))`, so a handful
+/// of scalar and vector sums carry every contact.
+///
+/// `T` is `f64` for contacts one at a time (the hull wheels, the folded total) or
+/// [`numerics::lanes::F64x4`] for four road wheels at once: one definition of the sums for both.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ContactSums<T> {
+    /// N, Σ n_k.
+    pub normal: T,
+    /// Σ a_k.
+    pub traction_weight: T,
+    /// Σ a_k·σ_k.
+    pub traction_rise: T,
+    /// Σ a_k·p_k.
+    pub traction_point: [T; 3],
+    /// Σ a_k·σ_k·(p_y, p_x).
+    pub traction_rise_point: (T, T),
+    /// Σ σ_k·n_k.
+    pub slope_load: T,
+    /// Σ σ_k·n_k·p_k.
+    pub slope_load_point: [T; 3],
+    /// Σ n_k·p_k.
+    pub load_point: [T; 3],
+}
+
+impl<T: Lane> ContactSums<T> {
+    /// Adds a contact of normal load `normal` (N; 0 adds exact zeros) on ground of slope `slope`
+    /// at `point` (m, relative to the COM, world axes).
+    #[inline(always)]
+    pub fn add(&mut self, normal: T, slope: T, point: [T; 3]) {
+        let a = normal / (T::splat(1.0) + slope * slope).sqrt();
+        let a_slope = a * slope;
+        let slope_load = slope * normal;
+        self.normal += normal;
+        self.traction_weight += a;
+        self.traction_rise += a_slope;
+        self.traction_rise_point.0 += a_slope * point[1];
+        self.traction_rise_point.1 += a_slope * point[0];
+        self.slope_load += slope_load;
+        for (k, &p) in point.iter().enumerate() {
+            self.traction_point[k] += p * a;
+            self.slope_load_point[k] += p * slope_load;
+            self.load_point[k] += p * normal;
+        }
+    }
+}
+
+impl ContactSums<f64> {
+    /// Force and moment (about the COM) of traction `traction` and side force `side` (N),
+    /// shared in proportion to the normal loads, on a hull heading `(ex, ey)`.
+    #[inline]
+    pub fn tangential(&self, traction: f64, side: f64, ex: f64, ey: f64) -> (Vector3<f64>, Vector3<f64>) {
+        // the cross products with h = (ex, ey, 0) and l = (−ey, ex, 0) written out: their zero
+        // components cost nothing
+        let per_load = 1.0 / self.normal;
+        let k = traction * per_load;
+        let side_per_load = side * per_load;
+        let along = k * self.traction_weight - self.slope_load;
+        let force = Vector3::new(along * ex - side * ey, along * ey + side * ex, k * self.traction_rise);
+        let [tx, ty, tz] = self.traction_point;
+        let [sx, sy, sz] = self.slope_load_point;
+        let [lx, ly, lz] = self.load_point;
+        let (rise_py, rise_px) = self.traction_rise_point;
+        // k·(p_a × h + Σaσ·(p_y, −p_x, 0)) − p_s × h + (S/N)·(p_n × l)
+        let z_lever = k * tz - sz;
+        let moment = Vector3::new(
+            k * rise_py - z_lever * ey - side_per_load * lz * ex,
+            z_lever * ex - k * rise_px - side_per_load * lz * ey,
+            k * (tx * ey - ty * ex) - (sx * ey - sy * ex) + side_per_load * (lx * ex + ly * ey),
+        );
+        (force, moment)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sums carry exactly the per-contact forces their definition gives: traction T·n_k/N
+    /// along the track (ex, ey, σ_k)/√(1 + σ_k²), −σ_k·n_k along the heading and side force
+    /// S·n_k/N along the lateral, each acting at its contact point.
+    #[test]
+    fn contact_sums_give_the_per_contact_forces() {
+        let contacts = [
+            (3.0e4, 0.1, Vector3::new(2.0, 1.2, -1.1)),
+            (5.0e4, -0.2, Vector3::new(-1.5, 1.2, -1.0)),
+            (1.0e4, 0.0, Vector3::new(0.5, -1.2, -1.2)),
+            (0.0, 0.3, Vector3::new(-2.5, -1.2, -0.9)),
+        ];
+        let (ex, ey) = (0.8, 0.6);
+        let (traction, side) = (2.0e4, -5.0e3);
+        let mut sums = ContactSums::default();
+        for &(n, sigma, p) in &contacts {
+            sums.add(n, sigma, [p.x, p.y, p.z]);
+        }
+        let (force, moment) = sums.tangential(traction, side, ex, ey);
+        let total: f64 = contacts.iter().map(|c| c.0).sum();
+        let (mut force_ref, mut moment_ref) = (Vector3::zeros(), Vector3::zeros());
+        for &(n, sigma, p) in &contacts {
+            let along_track = Vector3::new(ex, ey, sigma) / (1.0 + sigma * sigma).sqrt();
+            let f = along_track * (traction * n / total) - Vector3::new(ex, ey, 0.0) * (sigma * n)
+                + Vector3::new(-ey, ex, 0.0) * (side * n / total);
+            force_ref += f;
+            moment_ref += p.cross(&f);
+        }
+        assert!((force - force_ref).norm() < 1e-9 * force_ref.norm(), "{force} vs {force_ref}");
+        assert!((moment - moment_ref).norm() < 1e-9 * moment_ref.norm(), "{moment} vs {moment_ref}");
     }
 }
