@@ -37,6 +37,7 @@ fn bench(c: &mut Criterion) {
             |mut sim| {
                 for k in 0..steps {
                     sim.step().expect("step");
+                    // a sample every other step: rows at 500 Hz, as the default scenario writes
                     if k % 2 == 1 {
                         std::hint::black_box(sim.sample());
                     }

@@ -179,12 +179,17 @@ pub(crate) fn interpolate(points: &[(f64, f64)], x: f64) -> f64 {
             if x >= last.0 {
                 return last.1;
             }
-            let i = points.partition_point(|p| p.0 <= x) - 1;
-            let (x0, y0) = points[i];
-            let (x1, y1) = points[i + 1];
-            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+            interpolate_inside(points, x).1
         }
     }
+}
+
+/// For `x` strictly inside the points' range: the index of the segment holding it and the linear
+/// interpolation there.
+fn interpolate_inside(points: &[(f64, f64)], x: f64) -> (usize, f64) {
+    let i = points.partition_point(|p| p.0 <= x) - 1;
+    let ((x0, y0), (x1, y1)) = (points[i], points[i + 1]);
+    (i, y0 + (y1 - y0) * (x - x0) / (x1 - x0))
 }
 
 /// Path heading ψ(s) = ∫κ ds (rad) for piecewise-linear κ, with ψ(0) = 0.
@@ -235,9 +240,8 @@ impl Path {
         if s >= p[last].0 {
             return (p[last].1, self.heading[last] + p[last].1 * (s - p[last].0));
         }
-        let i = p.partition_point(|q| q.0 <= s) - 1;
-        let ((x0, k0), (x1, k1)) = (p[i], p[i + 1]);
-        let k = k0 + (k1 - k0) * (s - x0) / (x1 - x0);
+        let (i, k) = interpolate_inside(p, s);
+        let (x0, k0) = p[i];
         (k, self.heading[i] + 0.5 * (k0 + k) * (s - x0))
     }
 }

@@ -180,7 +180,6 @@ pub(crate) struct Rates {
     /// The hull's heading (unit, world x and y).
     pub heading: (f64, f64),
     pub v_cmd_dot: f64,
-    pub susp_force: [f64; MAX_WHEELS],
     pub ground_force: [f64; MAX_WHEELS],
     /// N, total force of the ground on the vehicle, world frame.
     pub ground_total: Vector3<f64>,
@@ -202,7 +201,6 @@ impl Default for Rates {
             s_dot: 0.0,
             heading: (1.0, 0.0),
             v_cmd_dot: 0.0,
-            susp_force: [0.0; MAX_WHEELS],
             ground_force: [0.0; MAX_WHEELS],
             ground_total: Vector3::zeros(),
             traction: 0.0,
@@ -324,11 +322,13 @@ fn wide_lanes_available() -> bool {
 }
 
 impl Model {
+    /// The model of `vehicle` on `terrain`, for steps of `dt` (s).
     pub fn new(
         vehicle: &VehicleParams,
         terrain: terrain::Profile,
         manoeuvre: Manoeuvre,
         events: &[Event],
+        dt: f64,
     ) -> Result<Self, VehicleError> {
         vehicle.validate()?;
         manoeuvre.validate()?;
@@ -430,12 +430,13 @@ impl Model {
         }
         let engine = vehicle.engine.map(|e| {
             let mount = Vector3::from(e.mount) - com;
+            let omega = 2.0 * std::f64::consts::PI * e.firing_frequency();
             Engine {
-                omega: 2.0 * std::f64::consts::PI * e.firing_frequency(),
+                omega,
                 force: e.force_amplitude,
                 moment_per_phase: mount.cross(&Vector3::new(0.0, 0.0, e.force_amplitude))
                     + Vector3::new(e.moment_amplitude, 0.0, 0.0),
-                step_sinc: (0.0, 1.0),
+                step_sinc: (dt, sinc(0.5 * omega * dt)),
             }
         });
         let path = Path::new(&manoeuvre.curvature);
@@ -552,7 +553,7 @@ impl Model {
         for ((wc, &s), (z, slope)) in self.wheels.iter().zip(&pass.s_wheel).zip(grounds) {
             (*z, *slope) = self.wheel_ground(wc, s);
         }
-        let sums = rw.contact_pass(
+        rw.contact_pass(
             hull,
             &self.track,
             &st.wheel_z,
@@ -562,11 +563,7 @@ impl Model {
             &out.wheel_pass,
             &mut out.wheel_az,
             &mut out.ground_force,
-        );
-        for (susp, on_wheel) in out.susp_force.iter_mut().zip(&out.wheel_pass.on_wheel) {
-            *susp = -on_wheel;
-        }
-        sums
+        )
     }
 
     /// Arm angles from the state by the exact inverse of the arm geometry (trigonometric).
@@ -949,10 +946,7 @@ impl Simulation {
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
             });
         }
-        let mut model = Model::new(&vehicle, terrain, manoeuvre, &events)?;
-        if let Some(e) = &mut model.engine {
-            e.step_sinc = (dt, sinc(0.5 * e.omega * dt));
-        }
+        let model = Model::new(&vehicle, terrain, manoeuvre, &events, dt)?;
         let (state, mut arms) = model.equilibrium()?;
         let mut static_theta = [0.0; MAX_WHEELS];
         static_theta[..model.n()].copy_from_slice(&arms.theta[..model.n()]);
@@ -1079,7 +1073,8 @@ impl Simulation {
     fn check(&self, t: f64) -> Result<(), VehicleError> {
         let st = &self.state;
         let n = self.model.n();
-        // (a NaN here would be passed over, as by f64::max; the finite checks below catch it)
+        // a plain comparison rather than f64::max, whose NaN handling costs a blend per wheel; a
+        // NaN is passed over by both, and the finite checks below catch it
         let worst_arm = (self.arms.theta[..n].iter().zip(&self.static_theta[..n]))
             .map(|(theta, static_theta)| (theta - static_theta).abs())
             .fold(0.0, |worst, swing| if swing > worst { swing } else { worst });
@@ -1161,7 +1156,7 @@ impl Simulation {
             let ground_force = self.rates.ground_force[i];
             WheelSample {
                 travel: w.station.arm_length * (static_theta - self.arms.theta[i]),
-                force: self.rates.susp_force[i],
+                force: -self.rates.wheel_pass.on_wheel[i],
                 ground_force,
                 in_contact: ground_force > 0.0,
             }
@@ -1250,7 +1245,8 @@ mod tests {
         assert_eq!(n, 10);
         for _ in 0..2000 {
             sim.step().unwrap();
-            assert!(sim.rates.ground_force[n..].iter().chain(&sim.rates.susp_force[n..]).all(|&f| f == 0.0));
+            let on_wheel = &sim.rates.wheel_pass.on_wheel;
+            assert!(sim.rates.ground_force[n..].iter().chain(&on_wheel[n..]).all(|&f| f == 0.0));
         }
         assert!(sim.rates.ground_force[..n].iter().any(|&f| f > 0.0));
     }

@@ -6,7 +6,8 @@
 //! the bulk of a step; lane-wise it runs as 2-wide (SSE2) or, where the processor has it, 4-wide
 //! (AVX) vector instructions. Both give the same bits as the scalar laws in
 //! [`super::road_wheel_station`] and [`super::track_contact`], which stay the definitions (the
-//! `lanes_match_the_scalar_laws` test holds the two together).
+//! `lanes_match_the_scalar_laws` and `contact_lanes_match_the_scalar_pad_law_and_sums` tests
+//! hold the two together).
 //!
 //! Lanes past the last wheel carry zero arm length, stiffness, radius and inverse mass, so they
 //! compute finite values, and a presence of 0 keeps their pad force out of the sums whatever
@@ -208,8 +209,9 @@ impl RoadWheels {
         self.count.div_ceil(LANES).min(GROUPS)
     }
 
-    /// Generalised arm torque (N·m, positive pushes the wheel down) of lanes `at..at + 4`:
-    /// [`RoadWheelStationParams::arm_torque`] lane-wise, operation for operation.
+    /// Generalised arm torque (N·m, positive pushes the wheel down) of lanes `at..at + 4`: the
+    /// scalar `RoadWheelStationParams::arm_torque` (kept for tests) lane-wise, operation for
+    /// operation.
     #[inline(always)]
     fn arm_torque(&self, at: usize, theta: F64x4, theta_dot: F64x4) -> F64x4 {
         let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
@@ -365,6 +367,93 @@ mod tests {
                     assert_eq!(lanes[k], expected, "wheel {} at θ offset {theta_offset}", at + k);
                 }
             }
+        }
+    }
+
+    /// The contact pass's pad forces are the scalar pad law's, and its sums those of the scalar
+    /// [`ContactSums::add`] over the same contacts (folded in another order: to rounding).
+    #[test]
+    fn contact_lanes_match_the_scalar_pad_law_and_sums() {
+        let preset = crate::presets::mbt();
+        let stations: Vec<_> = (0..6)
+            .map(|i| (preset.stations[i % preset.stations.len()], nalgebra::Vector3::zeros(), 0.0))
+            .collect();
+        let wheels = RoadWheels::new(&stations);
+        let pad = preset.track;
+        let hull = HullPose {
+            r: Matrix3::identity(),
+            z: 1.0,
+            vz: 0.0,
+            wx: 0.0,
+            wy: 0.0,
+            inv_rho: 1.0,
+            cos_phi: 1.0,
+            sin_phi: 0.0,
+            ex: 1.0,
+            ey: 0.0,
+            s: 0.0,
+            v_fwd: 3.0,
+        };
+        let mut wheel_z = [0.0; MAX_WHEELS];
+        let mut wheel_vz = [0.0; MAX_WHEELS];
+        let mut ground_z = [0.0; MAX_WHEELS];
+        let mut ground_slope = [0.0; MAX_WHEELS];
+        let mut arm = ArmPass {
+            rw_x: [0.0; MAX_WHEELS],
+            rw_y: [0.0; MAX_WHEELS],
+            s_wheel: [0.0; MAX_WHEELS],
+            on_wheel: [0.0; MAX_WHEELS],
+        };
+        // pressing, lifted off, pressing but pulling back fast enough to let go, on slopes
+        for (i, (gap, vz, slope)) in [
+            (-0.01, 0.0, 0.1),
+            (0.02, 0.0, 0.0),
+            (-0.002, 5.0, -0.2),
+            (-0.03, -0.5, 0.05),
+            (-0.005, 0.2, 0.3),
+            (0.0, 0.0, 0.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let radius = stations[i].0.wheel_radius;
+            ground_z[i] = 0.1 * i as f64;
+            wheel_z[i] = ground_z[i] + radius + gap;
+            wheel_vz[i] = vz;
+            ground_slope[i] = slope;
+            arm.rw_x[i] = 1.5 - 0.7 * i as f64;
+            arm.rw_y[i] = if i < 3 { 1.2 } else { -1.2 };
+        }
+        let mut wheel_az = [0.0; MAX_WHEELS];
+        let mut ground_force = [0.0; MAX_WHEELS];
+        let sums = wheels.contact_pass(
+            &hull,
+            &pad,
+            &wheel_z,
+            &wheel_vz,
+            &ground_z,
+            &ground_slope,
+            &arm,
+            &mut wheel_az,
+            &mut ground_force,
+        );
+        let mut scalar = ContactSums::<f64>::default();
+        for i in 0..stations.len() {
+            let radius = stations[i].0.wheel_radius;
+            let penetration = radius - (wheel_z[i] - ground_z[i]);
+            let fc = pad.pad_force(penetration, ground_slope[i] * hull.v_fwd - wheel_vz[i]);
+            assert_eq!(ground_force[i].to_bits(), fc.to_bits(), "wheel {i}");
+            scalar.add(fc, ground_slope[i], [arm.rw_x[i], arm.rw_y[i], wheel_z[i] - hull.z - radius]);
+        }
+        assert!(ground_force[..6].iter().filter(|&&f| f > 0.0).count() >= 3, "{ground_force:?}");
+        assert!(ground_force[6..].iter().all(|&f| f == 0.0));
+        let (_, folded) = sums.fold();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        assert!(close(folded.normal, scalar.normal) && close(folded.traction_rise, scalar.traction_rise));
+        for k in 0..3 {
+            assert!(close(folded.traction_point[k], scalar.traction_point[k]));
+            assert!(close(folded.slope_load_point[k], scalar.slope_load_point[k]));
+            assert!(close(folded.load_point[k], scalar.load_point[k]));
         }
     }
 }
