@@ -3,7 +3,7 @@
 //!
 //! The low pass is a 4th-order Butterworth at 30 Hz (bilinear transform pre-warped at 30 Hz); NRMM
 //! documents only "30 Hz low-pass filtered", the order follows the Chrono implementation of the
-//! same criterion. ISO 2631-5 (spinal response, Se) is not implemented: see docs/human-load.md.
+//! same criterion. The ISO 2631-5 spinal response and S_ed are in [`crate::spinal`].
 
 use numerics::sos::{AnalogSection, Biquad, Cascade};
 

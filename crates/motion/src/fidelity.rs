@@ -17,7 +17,7 @@
 
 use serde::Serialize;
 
-use crate::pose::{body_rate_from_euler_rates, mat_t_vec, Pose};
+use crate::pose::{body_rate_from_euler_rates, difference_points, mat_t_vec, Pose};
 use crate::vestibular;
 use numerics::spectrum::welch_cross;
 
@@ -70,7 +70,7 @@ pub fn delivered_signals(poses: &[Pose], dt: f64, gravity: f64) -> ([Vec<f64>; 3
     let mut w: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
     let at = |i: usize| poses[i].to_array();
     for i in 0..n {
-        let (prev, next) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        let (prev, next, span) = difference_points(i, n, dt);
         let q = at(i);
         let qp = at(prev);
         let qn = at(next);
@@ -80,7 +80,6 @@ pub fn delivered_signals(poses: &[Pose], dt: f64, gravity: f64) -> ([Vec<f64>; 3
                 acc[k] = (qn[k] - 2.0 * q[k] + qp[k]) / (dt * dt);
             }
         }
-        let span = (next - prev).max(1) as f64 * dt;
         let rates = [(qn[3] - qp[3]) / span, (qn[4] - qp[4]) / span, (qn[5] - qp[5]) / span];
         let r = poses[i].rotation();
         let fi = mat_t_vec(&r, [acc[0], acc[1], acc[2] + gravity]);

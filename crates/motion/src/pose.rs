@@ -119,6 +119,13 @@ pub fn body_rate_from_euler_rates(roll: f64, pitch: f64, rates: [f64; 3]) -> [f6
     [dr - dy * sp, dp * cr + dy * cp * sr, -dp * sr + dy * cp * cr]
 }
 
+/// The samples a first difference at sample `i` of `n` uses and the time between them (s):
+/// central inside, one-sided at the ends.
+pub(crate) fn difference_points(i: usize, n: usize, dt: f64) -> (usize, usize, f64) {
+    let (before, after) = (i.saturating_sub(1), (i + 1).min(n - 1));
+    (before, after, (after - before).max(1) as f64 * dt)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,7 +12,7 @@
 use serde::Serialize;
 
 use crate::limits::AxisLimits;
-use crate::pose::{Pose, DOF_NAMES};
+use crate::pose::{difference_points, Pose, DOF_NAMES};
 use crate::presets::Platform;
 use numerics::spectrum::welch;
 
@@ -104,13 +104,6 @@ pub fn needed_poses(run: &RunSignals, washout: WashoutParams) -> Result<Vec<Pose
         poses.push(out.pose);
     }
     Ok(poses)
-}
-
-/// The samples a first difference at sample `i` of `n` uses and the time between them (s):
-/// central inside, one-sided at the ends.
-fn difference_points(i: usize, n: usize, dt: f64) -> (usize, usize, f64) {
-    let (before, after) = (i.saturating_sub(1), (i + 1).min(n - 1));
-    (before, after, (after - before).max(1) as f64 * dt)
 }
 
 /// Requirements of `runs` under `washout`, judged against `platform`.

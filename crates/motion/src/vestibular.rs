@@ -29,7 +29,7 @@ pub fn otolith(dt: f64) -> Vestibular {
 
 /// The semicircular-canal filter for one axis at sample interval `dt`.
 pub fn canal(dt: f64) -> Vestibular {
-    let adaptation = AnalogSection { num: [0.0, CANAL_TAU_A, 0.0], den: [0.0, CANAL_TAU_A, 1.0] };
+    let adaptation = AnalogSection::high_pass1(1.0 / CANAL_TAU_A);
     let torsion = AnalogSection {
         num: [0.0, CANAL_TAU_L, 0.0],
         den: [CANAL_TAU_L * CANAL_TAU_S, CANAL_TAU_L + CANAL_TAU_S, 1.0],

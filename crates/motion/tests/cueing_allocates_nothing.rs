@@ -50,6 +50,8 @@ fn cueing_step_allocates_nothing() {
         }
         COUNTING.with(|c| c.set(false));
         assert!(heave.is_finite());
+        // the limiter's stages ran, so their paths were counted too
+        assert!(cueing.limit_counts().limited > 0, "{order:?}: the limiter never acted");
         assert_eq!(ALLOCATIONS.load(Ordering::Relaxed), 0, "{order:?}: allocations in Cueing::step");
     }
 }
