@@ -56,8 +56,10 @@ where
     envelope.finish()
 }
 
-/// [`thin`] for a signal that arrives one point at a time (a simulation's rows): memory is
-/// bounded by `max_points` whatever the length, and [`Envelope::push`] never allocates.
+/// [`thin`] for a signal that arrives one point at a time (a simulation's rows). When the signal
+/// is as long as announced to [`Envelope::new`], memory stays within `max_points` and
+/// [`Envelope::push`] does not allocate; points past the announced length go on in runs of the
+/// same length, so the output grows with them (and may then allocate).
 #[derive(Debug, Clone)]
 pub struct Envelope {
     /// Expected number of points; 0 when every point is kept.
@@ -315,7 +317,7 @@ mod tests {
     }
 
     #[test]
-    fn thin_uses_the_whole_budget_and_streaming_past_the_expected_length_stays_bounded() {
+    fn thin_uses_the_whole_budget_and_streaming_past_the_expected_length_goes_on_in_runs() {
         // 7501 rows into 1500 points: runs of 10 or 11, each with a distinct min and max
         let ramp = |n: usize| (0..n).map(|i| (i as f64, i as f64));
         assert_eq!(thin(ramp(7501), 1500).len(), 1500);
@@ -327,14 +329,29 @@ mod tests {
     }
 
     #[test]
-    fn streamed_envelope_equals_thin_of_the_whole_signal() {
+    fn streamed_envelope_keeps_each_runs_first_minimum_and_maximum() {
         let signal: Vec<(f64, f64)> =
             (0..12_345).map(|i| (i as f64 * 1e-3, (i as f64 * 0.37).sin())).collect();
         let mut envelope = Envelope::new(signal.len(), 1000);
         for &(x, y) in &signal {
             envelope.push(x, y);
         }
-        assert_eq!(envelope.finish(), thin(signal.iter().copied(), 1000));
+        // the definition written out as a batch: 500 runs [b·n/500, (b+1)·n/500), each giving
+        // its first minimum and first maximum in index order
+        let n = signal.len();
+        let mut expected = Vec::new();
+        for b in 0..500 {
+            let run = &signal[b * n / 500..(b + 1) * n / 500];
+            let first_index_of = |better: fn(f64, f64) -> bool| {
+                (0..run.len()).fold(0, |best, i| if better(run[i].1, run[best].1) { i } else { best })
+            };
+            let (lo, hi) = (first_index_of(|a, b| a < b), first_index_of(|a, b| a > b));
+            expected.push(run[lo.min(hi)]);
+            if lo != hi {
+                expected.push(run[lo.max(hi)]);
+            }
+        }
+        assert_eq!(envelope.finish(), expected);
     }
 
     #[test]

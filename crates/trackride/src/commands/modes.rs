@@ -23,7 +23,7 @@ pub struct Args {
 
 /// One mode as an element of `{"modes": [...]}` (issue #4 fixes these keys): the participation
 /// shares are left out, and a non-oscillating mode has `null` damped frequency and decrements.
-pub fn mode_json(m: &Mode) -> Value {
+fn mode_json(m: &Mode) -> Value {
     json!({
         "motion": m.motion.as_str(),
         "natural_frequency_hz": m.natural_frequency_hz,

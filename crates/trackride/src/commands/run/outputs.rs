@@ -269,7 +269,7 @@ pub fn seat_comfort(
 
 /// Points per plotted channel; each channel streams into a [`crate::plot::Envelope`], so memory
 /// does not grow with the run and the peaks survive.
-pub const PLOT_POINTS: usize = 3000;
+const PLOT_POINTS: usize = 3000;
 
 /// Everything a run accumulates from its rows besides the CSV itself.
 pub struct Recorder {
