@@ -161,14 +161,15 @@ pub struct ComfortReport {
     /// NRMM peak limit (g).
     pub peak_vertical_limit_g: f64,
     /// ISO 2631-5:2004 spinal response to multiple shocks: doses per axis and S_ed for the daily
-    /// exposure `health.exposure_s`.
-    pub spinal: SpinalDose,
+    /// exposure `health.exposure_s` (seated only, as the standard's models are; null standing).
+    pub spinal: Option<SpinalDose>,
 }
 
 const COMFORT_ROTATION_FACTORS: [f64; 3] = [0.63, 0.4, 0.2];
 const HEALTH_FACTORS: [f64; 3] = [1.4, 1.4, 1.0];
 
-fn check(field: &'static str, x: &[f64], expected: usize) -> Result<(), HumanLoadError> {
+/// `x` has `expected` samples, all finite; the error names `field` (and the first bad index).
+pub(crate) fn check_samples(field: &'static str, x: &[f64], expected: usize) -> Result<(), HumanLoadError> {
     if x.len() != expected {
         return Err(HumanLoadError::LengthMismatch { field, len: x.len(), expected });
     }
@@ -209,12 +210,12 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
     if n < 2 {
         return Err(HumanLoadError::TooShort { field: "az", len: n, min: 2 });
     }
-    check("az", signals.az, n)?;
-    check("ax", signals.ax, n)?;
-    check("ay", signals.ay, n)?;
+    check_samples("az", signals.az, n)?;
+    check_samples("ax", signals.ax, n)?;
+    check_samples("ay", signals.ay, n)?;
     for (field, w) in [("wx", signals.wx), ("wy", signals.wy), ("wz", signals.wz)] {
         if let Some(w) = w {
-            check(field, w, n)?;
+            check_samples(field, w, n)?;
         }
     }
 
@@ -257,7 +258,12 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
         absorbed_power_limit_w: NRMM_LIMIT_W,
         peak_vertical_g: nrmm_peak_vertical_g(signals.az, rate),
         peak_vertical_limit_g: NRMM_PEAK_LIMIT_G,
-        spinal: spinal_dose(signals.ax, signals.ay, signals.az, rate, evaluation.exposure_s)?,
+        spinal: match evaluation.posture {
+            Posture::Seated => {
+                Some(spinal_dose(signals.ax, signals.ay, signals.az, rate, evaluation.exposure_s)?)
+            }
+            Posture::Standing => None,
+        },
     };
     for (field, v) in [
         ("vibration_total_value", report.vibration_total_value),

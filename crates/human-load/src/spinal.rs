@@ -45,6 +45,7 @@
 use numerics::sos::{Biquad, Cascade};
 use serde::Serialize;
 
+use crate::evaluate::check_samples;
 use crate::shock::butterworth4_lowpass;
 use crate::HumanLoadError;
 
@@ -272,8 +273,9 @@ pub struct SpinalDose {
     pub sed_risk: SedRisk,
 }
 
-/// Spinal response, doses and S_ed of a seat record (accelerations in m/s² without gravity at
-/// `rate_hz` ≥ 160 Hz), the record standing for `exposure_s` seconds of exposure a day.
+/// Spinal response, doses and S_ed of a seated person's seat record (accelerations in m/s²
+/// without gravity at `rate_hz` ≥ 160 Hz, all finite, ax and ay as long as az), the record
+/// standing for `exposure_s` seconds of exposure a day.
 pub fn spinal_dose(
     ax: &[f64],
     ay: &[f64],
@@ -284,10 +286,11 @@ pub fn spinal_dose(
     if !(exposure_s.is_finite() && exposure_s > 0.0) {
         return Err(HumanLoadError::NotPositive { field: "exposure_s", value: exposure_s });
     }
-    for (field, x) in [("ax", ax), ("ay", ay)] {
-        if x.len() != az.len() {
-            return Err(HumanLoadError::LengthMismatch { field, len: x.len(), expected: az.len() });
-        }
+    // A non-finite sample must not get through: the responses are NaN from there on, and the z
+    // peak search (compression only) drops a NaN run like a tension run, so S_ed would come out
+    // finite but cover only the record before it.
+    for (field, x) in [("az", az), ("ax", ax), ("ay", ay)] {
+        check_samples(field, x, az.len())?;
     }
     let responses = [
         (lumbar_response_horizontal(&resample_to_spinal_rate(ax, rate_hz)?), PeakSign::Both),
@@ -421,6 +424,34 @@ mod tests {
         assert_eq!(a.acceleration_dose.y, 0.0);
         let expected = ((0.015 * a.daily_dose.x).powi(6) + (0.032 * a.daily_dose.z).powi(6)).powf(1.0 / 6.0);
         assert!((a.sed_mpa - expected).abs() < 1e-12);
+    }
+
+    /// Called directly (not through `evaluate`), a non-finite sample is refused with its axis and
+    /// index, as `evaluate` refuses it, instead of being dropped by the peak search.
+    #[test]
+    fn a_non_finite_sample_is_refused_naming_axis_and_index() {
+        let rate = 400.0;
+        let az: Vec<f64> = (0..2000).map(|i| (2.0 * PI * 4.0 * i as f64 / rate).sin()).collect();
+        let zero = vec![0.0; az.len()];
+        let mut ay = zero.clone();
+        ay[700] = f64::NAN;
+        assert_eq!(
+            spinal_dose(&zero, &ay, &az, rate, 3600.0),
+            Err(HumanLoadError::NonFinite { field: "ay", index: 700 })
+        );
+        let mut az_inf = az.clone();
+        az_inf[3] = f64::INFINITY;
+        assert_eq!(
+            spinal_dose(&zero, &zero, &az_inf, rate, 3600.0),
+            Err(HumanLoadError::NonFinite { field: "az", index: 3 })
+        );
+        let mut ax = zero.clone();
+        ax[1999] = f64::NEG_INFINITY;
+        assert_eq!(
+            spinal_dose(&ax, &zero, &az, rate, 3600.0),
+            Err(HumanLoadError::NonFinite { field: "ax", index: 1999 })
+        );
+        assert!(spinal_dose(&zero, &zero, &az, rate, 3600.0).is_ok());
     }
 
     #[test]

@@ -74,6 +74,29 @@ fn exposure_scales_a8_and_vdv() {
     assert!(standing.health.caution_zone_rms.is_none());
 }
 
+/// ISO 2631-5:2004's lumbar models and S_ed are for seated persons, like Annex B of ISO 2631-1:
+/// standing, `spinal` is null in the JSON (the key stays), as the caution zones are.
+#[test]
+fn spinal_dose_is_seated_only_and_null_standing() {
+    let rate = 400.0;
+    let az = sine(3.0, 5.0, rate, 20.0);
+    let zero = vec![0.0; az.len()];
+    let s = SeatSignals { rate_hz: rate, ax: &zero, ay: &zero, az: &az, wx: None, wy: None, wz: None };
+    let json = |posture| {
+        let report = evaluate(&s, &Evaluation { posture, ..Evaluation::default() }).unwrap();
+        serde_json::to_value(report).unwrap()
+    };
+    let seated = json(Posture::Seated);
+    assert!(seated["spinal"]["sed_mpa"].as_f64().unwrap() > 0.0, "{}", seated["spinal"]);
+    let standing = json(Posture::Standing);
+    let object = standing.as_object().unwrap();
+    assert!(object.contains_key("spinal"), "the key is kept");
+    assert!(standing["spinal"].is_null(), "S_ed reported standing: {}", standing["spinal"]);
+    assert!(standing["health"]["caution_zone_rms"].is_null());
+    // everything else is evaluated standing as seated
+    assert_eq!(standing["axes"], seated["axes"]);
+}
+
 #[test]
 fn rotation_uses_we_on_the_differentiated_angular_velocity() {
     let rate = 400.0;

@@ -62,7 +62,7 @@ fn rate_from_the_time_column_and_rotation_columns() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((v["rate_hz"].as_f64().unwrap() - 400.0).abs() < 1e-6);
     assert_eq!(v["rotation"]["x"]["weighting"], "We");
-    // Standing: no rotational factors, no caution zone.
+    // Standing: no rotational factors, no caution zone, no spinal dose.
     let out = trackride(&[
         "comfort",
         path.to_str().unwrap(),
@@ -74,6 +74,8 @@ fn rate_from_the_time_column_and_rotation_columns() {
     ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["rotation"].is_null() && v["health"]["caution_zone_rms"].is_null());
+    // ISO 2631-5:2004's S_ed is for seated persons too: the key stays, null.
+    assert!(v.as_object().unwrap().contains_key("spinal") && v["spinal"].is_null(), "{}", v["spinal"]);
 }
 
 #[test]
@@ -116,4 +118,46 @@ fn bad_input_is_one_line_naming_the_flag_or_line() {
     assert!(stderr(&out).contains("bad.csv:3"));
     let out = trackride(&["comfort", p, "--rate", "400", "--columns", "ax,ay,az", "--posture", "lying"]);
     assert!(stderr(&out).contains("--posture"));
+}
+
+/// `--subtract-first-sample` removes a static offset (gravity in a specific-force record) from the
+/// acceleration channels only, as `trackride run` does: the angular velocities are evaluated as
+/// given, so the rotational results are the same bit for bit with and without the flag.
+#[test]
+fn subtract_first_sample_shifts_the_accelerations_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("specific_force.csv");
+    let mut f = std::fs::File::create(&path).unwrap();
+    let rate = 400.0;
+    writeln!(f, "ax,ay,az,p,q,r").unwrap();
+    for i in 0..(rate as usize * 20) {
+        let t = i as f64 / rate;
+        // z reads +9.81 at rest; the rates start away from zero (a turn already under way).
+        let az = 9.81 + 1.2 * (2.0 * PI * 5.0 * t).sin();
+        let p = 0.05 * (2.0 * PI * t + 0.7).sin();
+        let q = 0.03 * (2.0 * PI * 1.5 * t + 2.1).sin();
+        let r = 0.02 + 0.04 * (2.0 * PI * 0.5 * t + 1.3).sin();
+        writeln!(f, "0,0,{az},{p},{q},{r}").unwrap();
+    }
+    drop(f);
+    let json = |flag: bool| {
+        let mut args =
+            vec!["comfort", path.to_str().unwrap(), "--rate", "400", "--columns", "ax,ay,az,p,q,r"];
+        if flag {
+            args.push("--subtract-first-sample");
+        }
+        args.push("--json");
+        let out = trackride(&args);
+        assert_success(&out);
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let (raw, about_rest) = (json(false), json(true));
+    assert!(about_rest["rotation"]["x"]["weighted_rms"].as_f64().unwrap() > 0.0);
+    assert_eq!(about_rest["rotation"], raw["rotation"], "the flag changed the angular rates");
+    // The accelerations are shifted: with gravity removed the 30 Hz peak is the 1.2 m/s² sine's,
+    // with it the 9.81 m/s² offset.
+    let peak = |v: &serde_json::Value| v["peak_vertical_g"].as_f64().unwrap();
+    let sine_peak = 1.2 / 9.80665;
+    assert!((peak(&about_rest) / sine_peak - 1.0).abs() < 0.05, "{} g", peak(&about_rest));
+    assert!(peak(&raw) > 1.0, "{} g", peak(&raw));
 }

@@ -305,3 +305,53 @@ fn bad_input_is_one_line_naming_the_flag_exit_2() {
     let missing = usage_error(&["live", "/no/such/scenario.toml", "--udp-out", out]);
     assert!(missing.contains("/no/such/scenario.toml"), "{missing}");
 }
+
+/// The fire trigger through the real binary: a press fires the gun once (the reload ignores a
+/// second press within 6 s), counted as `trigger_shots` in `--stats`; a vehicle without a gun
+/// ignores the trigger, and trackride says so once, at start-up, not per press.
+#[test]
+fn the_trigger_fires_per_press_and_a_vehicle_without_a_gun_is_reported_once() {
+    for (preset, shots, notices) in [("mbt", 1, 0), ("m113", 0, 1)] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("live.toml");
+        std::fs::write(&path, SCENARIO.replace(r#"preset = "m113""#, &format!("preset = \"{preset}\"")))
+            .unwrap();
+        let (socket, addr) = receiver();
+        let control_addr = free_port();
+        let stats_path = dir.path().join("stats.json");
+        let child = command()
+            .args(["live", path.to_str().unwrap(), "--udp-out", &addr, "--control-in", &control_addr])
+            .args(["--duration", "1.2", "--ramp", "0.2", "--stats", stats_path.to_str().unwrap()])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The control socket is bound before the first platform packet goes out.
+        let mut buf = [0u8; 2048];
+        let started = Instant::now();
+        while socket.recv(&mut buf).is_err() {
+            assert!(started.elapsed() < Duration::from_secs(20), "{preset}: no packet");
+        }
+        let sender = std::thread::spawn(move || {
+            let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+            // Two presses of five packets each, 0.2 s apart.
+            for k in 1..=30u32 {
+                let fire = (5..10).contains(&k) || (15..20).contains(&k);
+                let controls = Controls { throttle: 0.2, brake: 0.0, steering: 0.0, fire };
+                let _ = socket.send_to(&control::encode(k, &controls), &control_addr);
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        });
+        let packets = collect(&socket, Duration::from_secs(20));
+        sender.join().unwrap();
+        let out = finish(child);
+        assert_success(&out);
+        assert!(!packets.is_empty());
+        let s = stats(&stats_path);
+        assert_eq!(s["trigger_shots"].as_u64(), Some(shots), "{preset}: {s}");
+        assert!(s["control"]["accepted"].as_u64().unwrap() >= 25, "{preset}: {}", s["control"]);
+        let stderr = stderr(&out);
+        assert_eq!(stderr.matches("no gun").count(), notices, "{preset}: {stderr}");
+        assert!(stdout(&out).contains(&format!("{shots} shot(s) fired")), "{preset}: {}", stdout(&out));
+    }
+}

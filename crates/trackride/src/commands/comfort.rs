@@ -13,6 +13,7 @@ use anyhow::Result;
 use human_load::{evaluate, AxisMetrics, ComfortReport, Evaluation, Posture, SeatSignals};
 
 use crate::args;
+use crate::commands::run::outputs::about_rest;
 use crate::error::usage;
 use crate::table::Table;
 
@@ -33,9 +34,11 @@ pub struct Args {
     /// Daily exposure the record stands for (h), for A(8), the exposure VDV and the caution zone.
     #[arg(long, default_value = "8", allow_hyphen_values = true)]
     pub exposure_hours: String,
-    /// Subtract each column's first sample before evaluating, as `trackride run` does for the
-    /// `comfort` section of summary.json (its seat channels are specific force, so at rest z reads
-    /// +9.81 m/s²). Use it to evaluate a run's timeseries.csv the way the run did.
+    /// Subtract each acceleration column's first sample (a static offset: gravity in a
+    /// specific-force record) before evaluating; the angular velocities are used as given. This is
+    /// what `trackride run` does for the `comfort` section of summary.json (its seat channels are
+    /// specific force, so at rest z reads +9.81 m/s²). Use it to evaluate a run's timeseries.csv
+    /// the way the run did.
     #[arg(long)]
     pub subtract_first_sample: bool,
     /// Print the report as JSON instead of a table.
@@ -73,18 +76,20 @@ pub fn run(args: Args) -> Result<()> {
     if table.rows() < 2 {
         return Err(usage(format!("{name}: fewer than two rows")));
     }
-    let about_first: Vec<Vec<f64>>;
-    let columns: Vec<&[f64]> = if args.subtract_first_sample {
-        about_first = columns.iter().map(|c| c.iter().map(|x| x - c[0]).collect()).collect();
-        about_first.iter().map(Vec::as_slice).collect()
+    // The static offset is in the accelerations (gravity in a specific-force record); the angular
+    // velocities are evaluated as given, as `trackride run` does.
+    let accelerations: [Vec<f64>; 3];
+    let [ax, ay, az]: [&[f64]; 3] = if args.subtract_first_sample {
+        accelerations = std::array::from_fn(|i| about_rest(columns[i]));
+        std::array::from_fn(|i| accelerations[i].as_slice())
     } else {
-        columns
+        [columns[0], columns[1], columns[2]]
     };
     let signals = SeatSignals {
         rate_hz: rate,
-        ax: columns[0],
-        ay: columns[1],
-        az: columns[2],
+        ax,
+        ay,
+        az,
         wx: columns.get(3).copied(),
         wy: columns.get(4).copied(),
         wz: columns.get(5).copied(),
@@ -175,15 +180,21 @@ fn render_table(r: &ComfortReport) -> String {
         "peak vertical (30 Hz low pass)  {:.3} g (limit {} g)\n",
         r.peak_vertical_g, r.peak_vertical_limit_g
     ));
-    let s = &r.spinal;
-    let risk = match s.sed_risk {
-        human_load::SedRisk::Low => "low risk",
-        human_load::SedRisk::Moderate => "moderate risk",
-        human_load::SedRisk::High => "HIGH RISK",
-    };
-    out.push_str(&format!(
-        "spinal dose S_ed (ISO 2631-5:2004)  {:.3} MPa (low < {}, high > {}): {risk}; D_z {:.2} m/s², {} peaks\n",
-        s.sed_mpa, s.sed_low_mpa, s.sed_high_mpa, s.acceleration_dose.z, s.peak_count.z
-    ));
+    match &r.spinal {
+        Some(s) => {
+            let risk = match s.sed_risk {
+                human_load::SedRisk::Low => "low risk",
+                human_load::SedRisk::Moderate => "moderate risk",
+                human_load::SedRisk::High => "HIGH RISK",
+            };
+            out.push_str(&format!(
+                "spinal dose S_ed (ISO 2631-5:2004)  {:.3} MPa (low < {}, high > {}): {risk}; D_z {:.2} m/s², {} peaks\n",
+                s.sed_mpa, s.sed_low_mpa, s.sed_high_mpa, s.acceleration_dose.z, s.peak_count.z
+            ));
+        }
+        None => out.push_str(
+            "spinal dose S_ed (ISO 2631-5:2004)  n/a (standing; its models are for seated persons)\n",
+        ),
+    }
     out
 }

@@ -24,7 +24,8 @@ use super::stats::{Histogram, Summary};
 pub enum Drive {
     /// The scenario's own manoeuvre (no `--control-in`).
     Scenario,
-    /// The driver's controls (or the watchdog's full brake).
+    /// The driver's controls; full brake before the first control packet, while the watchdog
+    /// has tripped and while parking.
     Driver(Controls),
 }
 
@@ -34,6 +35,12 @@ pub trait MotionSource {
     /// asks of the platform (surge, sway, heave m; roll, pitch, yaw rad). The error text says what
     /// went wrong.
     fn advance(&mut self, drive: &Drive) -> Result<(f64, [f64; 6]), String>;
+
+    /// Shots the driver's fire trigger has fired so far; `None` for a source without a gun
+    /// model (the test signal).
+    fn trigger_shots(&self) -> Option<u64> {
+        None
+    }
 }
 
 /// The platform: its limits and its inverse kinematics.
@@ -100,6 +107,9 @@ pub struct Report {
     /// joints), pulled back toward neutral instead (may exceed the acceleration limit).
     pub workspace_overrides: u64,
     pub control: Option<ControlCounts>,
+    /// Shots fired by the control packets' trigger (0 for a vehicle without a gun); null without
+    /// `--control-in` or with `--test-signal`.
+    pub trigger_shots: Option<u64>,
 }
 
 /// Where packets go and controls come from.
@@ -160,6 +170,7 @@ pub fn run_loop<S: MotionSource, P: Platform>(
         watchdog_packets: 0,
         workspace_overrides: 0,
         control: None,
+        trigger_shots: None,
     };
 
     let start = clock.now();
@@ -234,6 +245,9 @@ pub fn run_loop<S: MotionSource, P: Platform>(
             }
         }
 
+        // With control input the vehicle is the driver's from the start: no manoeuvre is scripted
+        // for a vehicle a person is about to drive, so until their first packet it is held at full
+        // brake (docs/live.md, "Watchdog").
         let drive = match &io.control {
             None => Drive::Scenario,
             Some(_) if watchdog || mode == Mode::Parking => Drive::Driver(Controls::BRAKE_TO_STOP),
@@ -342,6 +356,7 @@ pub fn run_loop<S: MotionSource, P: Platform>(
     report.compute = compute.summary();
     report.send_jitter = jitter.summary();
     report.control = io.control.as_ref().map(|rx| rx.state.counts);
+    report.trigger_shots = io.control.as_ref().and_then(|_| source.trigger_shots());
     report
 }
 
@@ -511,6 +526,62 @@ mod tests {
         check_parked(&packets);
         assert!(matches!(report.stop_reason, StopReason::SourceFailed(ref m) if m.contains("t = 0.3")));
         assert!(report.parked);
+    }
+
+    /// With control input configured the vehicle is the driver's from the first step: until the
+    /// first packet it is held at full brake (the scenario's manoeuvre never drives), the watchdog
+    /// trips `--watchdog-ms` after the start, and the first packet hands over the controls.
+    #[test]
+    fn with_control_in_the_vehicle_is_braked_from_the_start_until_the_first_packet() {
+        let (receiver, mut io, sender) = setup(true);
+        let sender = sender.unwrap();
+        let stop = Arc::clone(&io.stop);
+        let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.0, fire: false };
+        let driver = std::thread::spawn(move || {
+            // The driver's controller connects 0.6 s after the start, drives 0.3 s, then stop.
+            std::thread::sleep(Duration::from_millis(600));
+            for k in 1..=30u32 {
+                sender.send(&control::encode(k, &drive)).unwrap();
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            stop.store(true, Ordering::Relaxed);
+        });
+        let mut source =
+            Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude: 0.01, omega: 3.0 };
+        let mut cfg = config(100.0);
+        cfg.duration = None;
+        let report = run_loop(&mut source, &BallPlatform, &cfg, &mut io);
+        driver.join().unwrap();
+        let packets = receive_all(&receiver);
+        check_safe(&packets);
+        check_parked(&packets);
+
+        assert!(!source.drives.contains(&Drive::Scenario), "the scenario drove with --control-in");
+        let handed_over = source
+            .drives
+            .iter()
+            .position(|d| matches!(d, Drive::Driver(c) if c.throttle == 0.7f32 as f64))
+            .expect("the controls reached the source");
+        // Simulated time follows the wall clock (less any deadlines skipped after a stall of the
+        // machine): the first 0.6 s are before the driver connected.
+        let skipped = report.skipped_periods;
+        assert!(
+            handed_over as u64 + skipped >= 55,
+            "controls before the driver connected, at step {handed_over}"
+        );
+        assert!(source.drives[..handed_over].iter().all(|d| *d == Drive::Driver(Controls::BRAKE_TO_STOP)));
+        // The watchdog counts from the start: not tripped before 0.2 s, tripped well before the
+        // driver connected.
+        let lag = skipped as f64 * 0.01;
+        assert!(packets.iter().filter(|p| p.time <= 0.19 - lag).all(|p| p.status & status::WATCHDOG == 0));
+        let first_trip = packets.iter().find(|p| p.status & status::WATCHDOG != 0).expect("watchdog trip");
+        assert!(
+            (0.2 - lag..=0.45).contains(&first_trip.time),
+            "watchdog tripped at {} s ({lag} s skipped)",
+            first_trip.time
+        );
+        assert!(report.watchdog_trips >= 1);
+        assert_eq!(report.control.unwrap().accepted, 30);
     }
 
     #[test]

@@ -44,7 +44,8 @@ pub struct Args {
     /// Packet format: `trackride` (binary, CRC-checked) or `text` (one ASCII line per packet).
     #[arg(long, default_value = "trackride")]
     pub format: String,
-    /// Listen for driver control packets on HOST:PORT; without it the scenario's manoeuvre drives.
+    /// Listen for driver control packets on HOST:PORT: the driver drives, and until the first
+    /// packet the vehicle is held at full brake. Without it the scenario's manoeuvre drives.
     #[arg(long, value_name = "HOST:PORT")]
     pub control_in: Option<String>,
     /// s of driving before the platform parks and the program exits; default: the scenario's
@@ -152,6 +153,12 @@ pub fn run(args: Args) -> Result<()> {
         engine::run_loop(&mut signal, &platform, &config, &mut io)
     } else {
         let mut vehicle = source::VehicleCue::new(&loaded, steps, &platform, duration)?;
+        if io.control.is_some() && !vehicle.has_gun() && !args.quiet {
+            eprintln!(
+                "live: the {} has no gun: the control packets' fire trigger is ignored",
+                loaded.scenario.vehicle.preset
+            );
+        }
         engine::run_loop(&mut vehicle, &platform, &config, &mut io)
     };
 
@@ -205,5 +212,8 @@ fn print_summary(r: &Report, out: &SocketAddr) {
             c.out_of_range,
             r.watchdog_trips
         );
+    }
+    if let Some(shots) = r.trigger_shots {
+        println!("  trigger: {shots} shot(s) fired");
     }
 }

@@ -61,10 +61,13 @@ pub struct VehicleCue {
     /// rad, turret azimuth and gun elevation the trigger fires at: the scenario's first `fire`
     /// event's, else straight ahead and level.
     aim: (f64, f64),
+    /// The vehicle has a gun; without one the trigger is ignored (said once at start-up, by
+    /// `live::run`), so a press costs nothing.
+    has_gun: bool,
     /// The trigger was held in the last control state (a shot fires on the press).
     trigger_held: bool,
     /// Shots fired from the trigger.
-    pub shots: u64,
+    shots: u64,
 }
 
 impl VehicleCue {
@@ -82,7 +85,7 @@ impl VehicleCue {
             sc.duration = sc.duration.max((d / sc.dt).ceil() * sc.dt);
         }
         let sc = &loaded.scenario;
-        let (simulation, _) = model::simulation(&loaded)?;
+        let (simulation, params) = model::simulation(&loaded)?;
         let cueing = Cueing::new(&platform.preset, WashoutParams::default(), LimiterParams::default(), sc.dt)
             .map_err(|e| usage(format!("cueing: {e}")))?;
         let aim = model::events(sc)
@@ -94,7 +97,13 @@ impl VehicleCue {
                 _ => None,
             })
             .unwrap_or((0.0, 0.0));
-        Ok(Self { simulation, cueing, steps_per_packet, aim, trigger_held: false, shots: 0 })
+        let has_gun = params.gun.is_some();
+        Ok(Self { simulation, cueing, steps_per_packet, aim, has_gun, trigger_held: false, shots: 0 })
+    }
+
+    /// Whether the vehicle has a gun for the trigger to fire.
+    pub fn has_gun(&self) -> bool {
+        self.has_gun
     }
 
     /// Hands the driver's controls to the vehicle model: pedals and steering replace the
@@ -106,9 +115,9 @@ impl VehicleCue {
         self.simulation.set_driver(input).map_err(|e| e.to_string())?;
         let pressed = controls.fire && !self.trigger_held;
         self.trigger_held = controls.fire;
-        if pressed {
-            // a vehicle without a gun, or one still reloading, ignores the trigger
-            if let Ok(true) = self.simulation.fire(self.aim.0, self.aim.1) {
+        if pressed && self.has_gun {
+            // Ok(false): still reloading, the press is ignored
+            if self.simulation.fire(self.aim.0, self.aim.1).map_err(|e| e.to_string())? {
                 self.shots += 1;
             }
         }
@@ -134,6 +143,10 @@ impl MotionSource for VehicleCue {
             return Err(format!("the cue is not finite: {pose:?}"));
         }
         Ok((self.simulation.time(), pose))
+    }
+
+    fn trigger_shots(&self) -> Option<u64> {
+        Some(self.shots)
     }
 }
 
@@ -168,6 +181,27 @@ mod tests {
         assert!(cue.simulation.sample().speed > 2.0, "pulled away to {} m/s", cue.simulation.sample().speed);
     }
 
+    /// A vehicle without a gun (the m113) ignores the trigger: no error, no shot, the manoeuvre
+    /// handed to the driver as usual.
+    #[test]
+    fn a_vehicle_without_a_gun_ignores_the_trigger() {
+        let mut loaded = Loaded::builtin().unwrap();
+        loaded.scenario.vehicle.preset = "m113".into();
+        loaded.scenario.events.clear();
+        let platform = PresetPlatform::named(None).unwrap();
+        let mut cue = VehicleCue::new(&loaded, 10, &platform, None).unwrap();
+        assert!(!cue.has_gun());
+        assert!(built_in_cue().has_gun());
+        let held = Controls { throttle: 0.0, brake: 1.0, steering: 0.0, fire: true };
+        let released = Controls { fire: false, ..held };
+        for _ in 0..3 {
+            drive(&mut cue, &Drive::Driver(held), 2);
+            drive(&mut cue, &Drive::Driver(released), 2);
+        }
+        assert_eq!(cue.trigger_shots(), Some(0));
+        assert!(cue.simulation.driver().is_some());
+    }
+
     /// A shot per press of the trigger, not per packet it is held in, and none while reloading.
     #[test]
     fn the_trigger_fires_on_the_press() {
@@ -182,5 +216,6 @@ mod tests {
         drive(&mut cue, &Drive::Driver(released), 700);
         drive(&mut cue, &Drive::Driver(held), 1);
         assert_eq!(cue.shots, 2);
+        assert_eq!(cue.trigger_shots(), Some(2));
     }
 }

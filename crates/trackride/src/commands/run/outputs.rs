@@ -234,8 +234,9 @@ pub fn comfort_section(seat: &SeatRecord) -> Result<Option<Value>> {
 /// in m/s², angular velocity in rad/s), as the `comfort` JSON object of `trackride comfort --json`.
 ///
 /// The run starts in static equilibrium, where the seat feels gravity only; that static specific
-/// force (the first sample of each axis) is removed first, because human-load evaluates vibration
-/// about rest and a weighting's high pass would otherwise ring on the switch-on step.
+/// force (the first sample of each acceleration axis, [`about_rest`]) is removed first, because
+/// human-load evaluates vibration about rest and a weighting's high pass would otherwise ring on
+/// the switch-on step. The angular velocities are evaluated as they are.
 ///
 /// `None` when the record cannot be evaluated at all: sampled below the weightings' minimum rate
 /// (raise `output_rate`) or too short.
@@ -244,10 +245,6 @@ pub fn seat_comfort(
     accel: &[Vec<f64>; 3],
     angular: Option<&[Vec<f64>; 3]>,
 ) -> Result<Option<Value>> {
-    let about_rest = |v: &Vec<f64>| -> Vec<f64> {
-        let rest = v.first().copied().unwrap_or(0.0);
-        v.iter().map(|x| x - rest).collect()
-    };
     let (ax, ay, az) = (about_rest(&accel[0]), about_rest(&accel[1]), about_rest(&accel[2]));
     let signals = human_load::SeatSignals {
         rate_hz,
@@ -265,6 +262,14 @@ pub fn seat_comfort(
         }
         Err(e) => Err(anyhow::anyhow!("comfort evaluation of the seat signals: {e}")),
     }
+}
+
+/// An acceleration channel about rest: its first sample (the static specific force, gravity for
+/// z) subtracted from every sample. Only for accelerations: angular velocities are evaluated as
+/// they are (`trackride run` and `trackride comfort --subtract-first-sample` alike).
+pub fn about_rest(acceleration: &[f64]) -> Vec<f64> {
+    let rest = acceleration.first().copied().unwrap_or(0.0);
+    acceleration.iter().map(|x| x - rest).collect()
 }
 
 /// Points per plotted channel; each channel streams into a [`crate::plot::Envelope`], so memory
