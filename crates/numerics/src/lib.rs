@@ -1,7 +1,7 @@
 //! Numerical building blocks shared by the trackride crates.
 //!
-//! - [`lanes`]: four `f64` lanes computed together, which the compiler turns into vector
-//!   instructions (bit-identical to scalar code on every machine).
+//! - [`lanes`]: four `f64` lanes computed together, portably or in SSE2 / AVX registers
+//!   (bit-identical to scalar code on every machine).
 //! - [`ode`]: fixed-step integrators for small, fixed-size state vectors (no allocation per step).
 //! - [`sos`]: second-order-section (biquad) digital filters designed from analog sections, run sample
 //!   by sample: `Cascade` (any length) and `FixedCascade` (inline, `Copy`, for real-time state).

@@ -38,4 +38,4 @@ pub mod profile;
 pub use error::TerrainError;
 pub use features::{Base, Feature, OnTracks, PlacedFeature, Placement, ProfileBuilder};
 pub use iso8608::{IsoClass, RandomProfile, Roughness, TrackCorrelation};
-pub use profile::{BridgedGround, Profile, Track, TrackProfile};
+pub use profile::{BridgedGround, CellGrid, Profile, Track, TrackProfile};

@@ -1,5 +1,7 @@
 //! Uniformly sampled elevation along a track line, with O(1) point and footprint queries.
 
+use numerics::lanes::Lane;
+
 /// Which track line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Track {
@@ -251,14 +253,70 @@ impl BridgedGround {
     /// Footprint mean (m) and its slope (1) at `s`; `None` outside the sampled range.
     #[inline]
     pub fn at(&self, s: f64) -> Option<(f64, f64)> {
-        let u = (s - self.s0) * self.inv_ds;
-        if u <= 0.0 || u >= self.last || u.is_nan() {
+        let u = self.grid().cell_coordinate(s);
+        // written so that a NaN `u` is outside too
+        if !(u >= 0.0 && u < self.last) {
             return None;
         }
-        let i = u as i64;
-        let f = u - i as f64;
-        let [a, b, c, _] = self.cells[i as usize];
-        Some((a + (b + c * f) * f, (b + 2.0 * c * f) * self.inv_ds))
+        Some(self.at_cell_coordinate(u))
+    }
+
+    /// Where `s` falls on the cells: see [`CellGrid`].
+    #[inline]
+    pub fn grid(&self) -> CellGrid {
+        CellGrid { s0: self.s0, inv_ds: self.inv_ds, last: self.last }
+    }
+
+    /// [`Self::at`] at a cell coordinate `u` of [`Self::grid`] inside `[0, last)`.
+    ///
+    /// # Panics
+    /// When `u` is beyond the last cell.
+    #[inline(always)]
+    pub fn at_cell_coordinate(&self, u: f64) -> (f64, f64) {
+        // through u32, whose saturating conversion is a clamp and one instruction (a ground of
+        // 2³² cells would need 128 GiB)
+        let i = u as u32 as usize;
+        let [a, b, c, _] = *self.cell(i);
+        Self::mean_and_slope([a, b, c], u - i as f64, self.inv_ds)
+    }
+
+    /// The quadratic's coefficients of cell `i` as (A, B, C, 0) (padded to 32 bytes, so four
+    /// cells load as the rows of a 4×4 block); for a caller that evaluates several grounds at
+    /// once with [`Self::mean_and_slope`].
+    ///
+    /// # Panics
+    /// When there is no cell `i`.
+    #[inline(always)]
+    pub fn cell(&self, i: usize) -> &[f64; 4] {
+        &self.cells[i]
+    }
+
+    /// Footprint mean (m) and slope (1) from a cell's coefficients, at `fraction` of the cell,
+    /// with `inv_ds` the grid's cells per metre: on one value (`f64`) or several lanes.
+    #[inline(always)]
+    pub fn mean_and_slope<T: Lane>([a, b, c]: [T; 3], fraction: T, inv_ds: T) -> (T, T) {
+        let f = fraction;
+        (a + (b + c * f) * f, (b + c * 2.0 * f) * inv_ds)
+    }
+}
+
+/// The cells of a [`BridgedGround`]: `s` falls at cell coordinate `u = (s − s0)/ds` (cell
+/// `⌊u⌋`, fraction `u − ⌊u⌋`), and the precomputed ground answers for `0 ≤ u < last`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellGrid {
+    /// m, where cell 0 starts.
+    pub s0: f64,
+    /// 1/m, cells per metre.
+    pub inv_ds: f64,
+    /// The end of the range covered, in cells.
+    pub last: f64,
+}
+
+impl CellGrid {
+    /// The cell coordinate of `s`.
+    #[inline(always)]
+    pub fn cell_coordinate(&self, s: f64) -> f64 {
+        (s - self.s0) * self.inv_ds
     }
 }
 

@@ -15,8 +15,8 @@
 //! attitude by the exact exponential of ω·dt. Arm angles are tracked incrementally (Newton on the
 //! arm constraint from the previous angle, no trigonometry), and loads are averaged over each step
 //! so impulses are exact. The road wheels' share of an evaluation runs lane-wise on all wheels at
-//! once (`running_gear::road_wheels`), 4-wide where the processor has AVX, with the same bits as
-//! 2-wide. [`Integrator::Rk4`] (four evaluations, exact arm geometry) is the
+//! once (`running_gear::road_wheels`) on a `numerics::lanes` backend: AVX where the processor has it,
+//! SSE2 on any other x86-64, plain arrays elsewhere, all with the same bits. [`Integrator::Rk4`] (four evaluations, exact arm geometry) is the
 //! reference of the step-size study (docs/step-size-study.md).
 
 use nalgebra::{Matrix3, Quaternion, SVector, Vector3};
@@ -24,12 +24,17 @@ use nalgebra::{Matrix3, Quaternion, SVector, Vector3};
 use crate::driver::{DriverInput, RELOAD_TIME};
 use crate::error::VehicleError;
 use crate::hull::{euler_zyx, inertia_matrix, quaternion_from_euler, rotate_by_body_vector, rotation};
+use crate::loads::engine::StepPhase;
 use crate::loads::{self, Pulse};
 use crate::manoeuvre::{Event, Manoeuvre, Path, SPEED_COMMAND_TIME_CONSTANT};
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE};
 
-use crate::running_gear::road_wheels::{ArmPass, HullPose, LaneSums, RoadWheels};
+use crate::running_gear::road_wheels::{ArmPass, HullPose, RoadWheels, ARM_SWING_LIMIT};
+use crate::running_gear::track_contact::ContactSums;
 use crate::running_gear::{RoadWheelStationParams, TrackParams};
+#[cfg(target_arch = "x86_64")]
+use numerics::lanes::{Avx, Avx4, Sse2x2};
+use numerics::lanes::{F64x4, Lanes};
 
 /// Most road wheels (both sides).
 pub const MAX_WHEELS: usize = 2 * MAX_STATIONS_PER_SIDE;
@@ -48,7 +53,7 @@ pub const HEADING_GAIN: f64 = 4.0;
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
-    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 1400× real time on the
+    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 2300× real time on the
     /// default scenario, docs/vehicle-model.md "Performance").
     #[default]
     SemiImplicitEuler,
@@ -185,6 +190,8 @@ pub(crate) struct Rates {
     pub ground_total: Vector3<f64>,
     /// N, driving force along the track.
     pub traction: f64,
+    /// Every road-wheel arm is within [`ARM_SWING_LIMIT`] of its static angle (false on a NaN).
+    pub arms_within_swing_limit: bool,
     /// The road-wheel passes' intermediate results (kept here so an evaluation does not clear
     /// fresh arrays on the stack; every entry read is written first).
     wheel_pass: ArmPass,
@@ -204,11 +211,14 @@ impl Default for Rates {
             ground_force: [0.0; MAX_WHEELS],
             ground_total: Vector3::zeros(),
             traction: 0.0,
+            arms_within_swing_limit: true,
             wheel_pass: ArmPass {
                 rw_x: [0.0; MAX_WHEELS],
                 rw_y: [0.0; MAX_WHEELS],
                 s_wheel: [0.0; MAX_WHEELS],
                 on_wheel: [0.0; MAX_WHEELS],
+                cell: [0; MAX_WHEELS],
+                cell_fraction: [0.0; MAX_WHEELS],
             },
             ground_z: [0.0; MAX_WHEELS],
             ground_slope: [0.0; MAX_WHEELS],
@@ -247,26 +257,17 @@ struct HullWheel {
     point: Vector3<f64>,
     radius: f64,
     left: bool,
+    /// m, the centre height above which the wheel cannot reach its track line's highest ground.
+    clear_above: f64,
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Engine {
-    omega: f64,
+    phase: StepPhase,
     force: f64,
     /// N·m per unit phase: the force's moment about the COM from the mount plus the engine's
     /// own rolling moment, hull frame.
     moment_per_phase: Vector3<f64>,
-    /// The run's time step (s) and sinc(ω·dt/2) for it, so a step's mean costs one sine.
-    step_sinc: (f64, f64),
-}
-
-/// sin(x)/x.
-fn sinc(x: f64) -> f64 {
-    if x.abs() > 1e-4 {
-        x.sin() / x
-    } else {
-        1.0 - x * x / 6.0
-    }
 }
 
 /// The immutable physics of one run.
@@ -275,12 +276,13 @@ pub(crate) struct Model {
     pub wheels: Vec<WheelConst>,
     /// The same road wheels in lane layout, for the force passes.
     road_wheels: RoadWheels,
-    /// Whether the processor runs the road-wheel passes 4-wide (AVX; same bits as 2-wide).
-    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-    wide_lanes: bool,
+    /// The instructions the road-wheel passes run on (all give the same bits).
+    lanes: LaneBackend,
     hull_wheels: [HullWheel; HULL_WHEELS],
     pub hull_mass: f64,
     pub horizontal_mass: f64,
+    /// 1/kg: per world axis, the mass moving along it (horizontal, horizontal, hull).
+    inv_masses: Vector3<f64>,
     pub inertia: Matrix3<f64>,
     inertia_inv: Matrix3<f64>,
     track: TrackParams,
@@ -305,19 +307,32 @@ pub(crate) struct Model {
 #[inline]
 fn heading(r: &Matrix3<f64>) -> (f64, f64) {
     let (hx, hy) = (r[(0, 0)], r[(1, 0)]);
-    let n = (hx * hx + hy * hy).sqrt();
-    (hx / n, hy / n)
+    let inv_n = 1.0 / (hx * hx + hy * hy).sqrt();
+    (hx * inv_n, hy * inv_n)
 }
 
-/// Whether this processor runs the road-wheel lanes 4-wide.
-fn wide_lanes_available() -> bool {
+/// The [`numerics::lanes`] backend of the road-wheel passes: same bits on each.
+#[derive(Debug, Clone, Copy)]
+enum LaneBackend {
+    #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+    Portable,
     #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+    Sse2,
+    #[cfg(target_arch = "x86_64")]
+    Avx(numerics::lanes::Avx),
+}
+
+impl LaneBackend {
+    /// The widest this processor runs.
+    fn fastest() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            numerics::lanes::Avx::detect().map_or(LaneBackend::Sse2, LaneBackend::Avx)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            LaneBackend::Portable
+        }
     }
 }
 
@@ -408,6 +423,7 @@ impl Model {
             point: Vector3::new(p.x, if left { 0.5 * gauge } else { -0.5 * gauge }, p.z) - com,
             radius: p.radius,
             left,
+            clear_above: if left { &terrain.left } else { &terrain.right }.max_elevation() + p.radius,
         };
         let hull_wheels = [
             hw(&vehicle.front_wheel, true),
@@ -432,11 +448,10 @@ impl Model {
             let mount = Vector3::from(e.mount) - com;
             let omega = 2.0 * std::f64::consts::PI * e.firing_frequency();
             Engine {
-                omega,
+                phase: StepPhase::new(omega, dt),
                 force: e.force_amplitude,
                 moment_per_phase: mount.cross(&Vector3::new(0.0, 0.0, e.force_amplitude))
                     + Vector3::new(e.moment_amplitude, 0.0, 0.0),
-                step_sinc: (dt, sinc(0.5 * omega * dt)),
             }
         });
         let path = Path::new(&manoeuvre.curvature);
@@ -454,16 +469,26 @@ impl Model {
                 Some(bridged.len() - 1)
             });
         }
-        let bridged = bridged.into_iter().map(|(_, g)| g).collect();
-        let road_wheels =
+        let bridged: Vec<_> = bridged.into_iter().map(|(_, g)| g).collect();
+        let mut road_wheels =
             RoadWheels::new(&wheels.iter().map(|w| (w.station, w.pivot, w.theta_free)).collect::<Vec<_>>());
+        for (i, w) in wheels.iter().enumerate() {
+            if let Some(k) = w.bridged {
+                road_wheels.set_footprint_ground(i, k, bridged[k].grid());
+            }
+        }
         Ok(Model {
             wheels,
             road_wheels,
-            wide_lanes: wide_lanes_available(),
+            lanes: LaneBackend::fastest(),
             hull_wheels,
             hull_mass,
             horizontal_mass: hull_mass + unsprung,
+            inv_masses: Vector3::new(
+                1.0 / (hull_mass + unsprung),
+                1.0 / (hull_mass + unsprung),
+                1.0 / hull_mass,
+            ),
             inertia,
             inertia_inv,
             track: vehicle.track,
@@ -514,46 +539,65 @@ impl Model {
     /// The road wheels' share of an evaluation: arm angles (into `arms`), wheel accelerations,
     /// suspension and pad forces (into `out`), and their sums on the hull.
     #[inline]
-    fn road_wheel_forces(&self, hull: &HullPose, st: &State, arms: &mut Arms, out: &mut Rates) -> LaneSums {
-        #[cfg(target_arch = "x86_64")]
-        if self.wide_lanes {
-            // SAFETY: `wide_lanes` is set only where the processor reports AVX
-            return unsafe { self.road_wheel_forces_avx(hull, st, arms, out) };
+    fn road_wheel_forces(
+        &self,
+        hull: &HullPose,
+        st: &State,
+        arms: &mut Arms,
+        out: &mut Rates,
+    ) -> ([f64; 3], ContactSums<f64>) {
+        match self.lanes {
+            LaneBackend::Portable => self.road_wheel_forces_lanes::<F64x4>((), hull, st, arms, out),
+            #[cfg(target_arch = "x86_64")]
+            LaneBackend::Sse2 => self.road_wheel_forces_lanes::<Sse2x2>((), hull, st, arms, out),
+            // SAFETY: the token shows the processor has AVX
+            #[cfg(target_arch = "x86_64")]
+            LaneBackend::Avx(token) => unsafe { self.road_wheel_forces_avx(token, hull, st, arms, out) },
         }
-        self.road_wheel_forces_lanes(hull, st, arms, out)
     }
 
     /// [`Self::road_wheel_forces_lanes`] compiled for AVX: four lanes to an instruction instead of
     /// two, the same operations and so the same bits.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn road_wheel_forces_avx(
+    fn road_wheel_forces_avx(
         &self,
+        token: Avx,
         hull: &HullPose,
         st: &State,
         arms: &mut Arms,
         out: &mut Rates,
-    ) -> LaneSums {
-        self.road_wheel_forces_lanes(hull, st, arms, out)
+    ) -> ([f64; 3], ContactSums<f64>) {
+        self.road_wheel_forces_lanes::<Avx4>(token, hull, st, arms, out)
     }
 
+    /// The suspension's vertical force and moments about x and y on the hull, and the contact
+    /// sums, summed over the wheels.
     #[inline(always)]
-    fn road_wheel_forces_lanes(
+    fn road_wheel_forces_lanes<V: Lanes>(
         &self,
+        token: V::Token,
         hull: &HullPose,
         st: &State,
         arms: &mut Arms,
         out: &mut Rates,
-    ) -> LaneSums {
+    ) -> ([f64; 3], ContactSums<f64>) {
         let rw = &self.road_wheels;
         let pass = &mut out.wheel_pass;
-        rw.arm_pass(hull, &st.wheel_z, &st.wheel_vz, arms, pass);
+        let checks = rw.arm_pass::<V>(token, hull, &st.wheel_z, &st.wheel_vz, arms, pass);
+        out.arms_within_swing_limit = checks.within_swing_limit;
         // the look-ups are gathers: scalar
-        let grounds = out.ground_z.iter_mut().zip(out.ground_slope.iter_mut());
-        for ((wc, &s), (z, slope)) in self.wheels.iter().zip(&pass.s_wheel).zip(grounds) {
-            (*z, *slope) = self.wheel_ground(wc, s);
+        if checks.on_grids {
+            // every wheel on its precomputed ground, its cell found in the lanes
+            rw.footprint_pass::<V>(token, &self.bridged, pass, &mut out.ground_z, &mut out.ground_slope);
+        } else {
+            let grounds = out.ground_z.iter_mut().zip(out.ground_slope.iter_mut());
+            for ((wc, &s), (z, slope)) in self.wheels.iter().zip(&pass.s_wheel).zip(grounds) {
+                (*z, *slope) = self.wheel_ground(wc, s);
+            }
         }
-        rw.contact_pass(
+        rw.contact_pass::<V>(
+            token,
             hull,
             &self.track,
             &st.wheel_z,
@@ -564,6 +608,43 @@ impl Model {
             &mut out.wheel_az,
             &mut out.ground_force,
         )
+        .fold()
+    }
+
+    /// One semi-implicit Euler step of the road wheels' heights from their accelerations.
+    #[inline]
+    fn advance_wheels(
+        &self,
+        dt: f64,
+        wheel_az: &[f64; MAX_WHEELS],
+        wheel_z: &mut [f64; MAX_WHEELS],
+        wheel_vz: &mut [f64; MAX_WHEELS],
+    ) {
+        let rw = &self.road_wheels;
+        match self.lanes {
+            LaneBackend::Portable => rw.advance::<F64x4>((), dt, wheel_az, wheel_z, wheel_vz),
+            #[cfg(target_arch = "x86_64")]
+            LaneBackend::Sse2 => rw.advance::<Sse2x2>((), dt, wheel_az, wheel_z, wheel_vz),
+            // SAFETY: the token shows the processor has AVX
+            #[cfg(target_arch = "x86_64")]
+            LaneBackend::Avx(token) => unsafe {
+                self.advance_wheels_avx(token, dt, wheel_az, wheel_z, wheel_vz)
+            },
+        }
+    }
+
+    /// [`Self::advance_wheels`] compiled for AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn advance_wheels_avx(
+        &self,
+        token: Avx,
+        dt: f64,
+        wheel_az: &[f64; MAX_WHEELS],
+        wheel_z: &mut [f64; MAX_WHEELS],
+        wheel_vz: &mut [f64; MAX_WHEELS],
+    ) {
+        self.road_wheels.advance::<Avx4>(token, dt, wheel_az, wheel_z, wheel_vz)
     }
 
     /// Arm angles from the state by the exact inverse of the arm geometry (trigonometric).
@@ -625,8 +706,7 @@ impl Model {
             s: st.s,
             v_fwd,
         };
-        let wheel_sums = self.road_wheel_forces(&hull, st, arms, out);
-        let (hull_force, mut contacts) = wheel_sums.fold();
+        let (hull_force, mut contacts) = self.road_wheel_forces(&hull, st, arms, out);
         let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + hull_force[0]);
         let mut moment = Vector3::new(hull_force[1], hull_force[2], 0.0);
         let pad = &self.track;
@@ -634,7 +714,7 @@ impl Model {
         for hw in &self.hull_wheels {
             let p = hw.point;
             let rw_z = r[(2, 0)] * p.x + r[(2, 1)] * p.y + r[(2, 2)] * p.z;
-            if st.pos.z + rw_z - hw.radius > self.track(hw.left).max_elevation() {
+            if st.pos.z + rw_z > hw.clear_above {
                 continue;
             }
             let rw = r * p;
@@ -701,23 +781,13 @@ impl Model {
             }
         }
         if let Some(e) = self.engine.as_ref().filter(|_| loads) {
-            // the mean of sin ωt over [t0, t1] is sin(ω·t_mid)·sinc(ω(t1 − t0)/2); the span is
-            // the run's step but for the rounding of t1 − t0 (≤ 1e-12 s in an hour)
-            let (dt, step_sinc) = e.step_sinc;
-            let span = t1 - t0;
-            let averaging =
-                if (span - dt).abs() <= 1e-6 * dt { step_sinc } else { sinc(0.5 * e.omega * span) };
-            let phase = (0.5 * e.omega * (t0 + t1)).sin() * averaging;
+            let phase = e.phase.mean(t0, t1);
             // the force along the hull's z axis
             force += r.column(2) * (e.force * phase);
             moment_hull += e.moment_per_phase * phase;
         }
 
-        out.accel = Vector3::new(
-            force.x / self.horizontal_mass,
-            force.y / self.horizontal_mass,
-            force.z / self.hull_mass,
-        );
+        out.accel = force.component_mul(&self.inv_masses);
         let moment_body = r.transpose() * moment + moment_hull;
         let spin = self.inertia * st.omega;
         out.alpha = self.inertia_inv * (moment_body - st.omega.cross(&spin));
@@ -946,10 +1016,11 @@ impl Simulation {
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
             });
         }
-        let model = Model::new(&vehicle, terrain, manoeuvre, &events, dt)?;
+        let mut model = Model::new(&vehicle, terrain, manoeuvre, &events, dt)?;
         let (state, mut arms) = model.equilibrium()?;
         let mut static_theta = [0.0; MAX_WHEELS];
         static_theta[..model.n()].copy_from_slice(&arms.theta[..model.n()]);
+        model.road_wheels.set_swing_reference(&static_theta);
         let mut rates = Rates::default();
         model.evaluate(0.0, dt, &state, &mut arms, &mut rates);
         Ok(Simulation {
@@ -1040,16 +1111,12 @@ impl Simulation {
         let t1 = (self.steps + 1) as f64 * dt;
         match self.integrator {
             Integrator::SemiImplicitEuler => {
-                let n = self.model.n();
                 let st = &mut self.state;
                 let ra = &self.rates;
                 st.vel += ra.accel * dt;
                 st.omega += ra.alpha * dt;
                 st.v_cmd += ra.v_cmd_dot * dt;
-                for i in 0..n {
-                    st.wheel_vz[i] += ra.wheel_az[i] * dt;
-                    st.wheel_z[i] += st.wheel_vz[i] * dt;
-                }
+                self.model.advance_wheels(dt, &ra.wheel_az, &mut st.wheel_z, &mut st.wheel_vz);
                 let (hx, hy) = ra.heading;
                 st.s += (st.vel.x * hx + st.vel.y * hy) * dt;
                 st.s_ref += st.v_cmd * dt;
@@ -1072,6 +1139,19 @@ impl Simulation {
 
     fn check(&self, t: f64) -> Result<(), VehicleError> {
         let st = &self.state;
+        let (accel, alpha) = (&self.rates.accel, &self.rates.alpha);
+        // the road-wheel lanes checked the arms; a NaN anywhere in a wheel's state reaches the
+        // hull's accelerations through its suspension force in the same evaluation
+        if self.rates.arms_within_swing_limit
+            && st.pos.z.is_finite()
+            && accel.z.is_finite()
+            && alpha.x.is_finite()
+            && alpha.y.is_finite()
+            && st.omega.norm_squared() <= 30.0 * 30.0
+            && st.vel.z.abs() <= 30.0
+        {
+            return Ok(());
+        }
         let n = self.model.n();
         // a plain comparison rather than f64::max, whose NaN handling costs a blend per wheel; a
         // NaN is passed over by both, and the finite checks below catch it
@@ -1091,7 +1171,7 @@ impl Simulation {
             Some(format!("hull angular velocity {:.1} rad/s", st.omega.norm()))
         } else if st.vel.z.abs() > 30.0 {
             Some(format!("hull vertical velocity {:.1} m/s", st.vel.z))
-        } else if worst_arm > 1.2 {
+        } else if worst_arm > ARM_SWING_LIMIT {
             Some(format!("a road-wheel arm swung {worst_arm:.2} rad from its static angle"))
         } else {
             None
@@ -1191,7 +1271,7 @@ mod tests {
     /// geometry over rough ground.
     #[test]
     fn tracked_arm_angles_match_the_exact_geometry() {
-        let mut sim = rough_run(crate::presets::mbt(), wide_lanes_available());
+        let mut sim = rough_run(crate::presets::mbt(), LaneBackend::fastest());
         let mut worst: f64 = 0.0;
         for _ in 0..3000 {
             sim.step().unwrap();
@@ -1204,8 +1284,8 @@ mod tests {
         assert!(worst < 1e-12, "arm angle error {worst} rad");
     }
 
-    /// `vehicle` at 10 m/s over two superposed sines (±13 cm), with the lane width given.
-    fn rough_run(vehicle: VehicleParams, wide_lanes: bool) -> Simulation {
+    /// `vehicle` at 10 m/s over two superposed sines (±13 cm), on the lane backend given.
+    fn rough_run(vehicle: VehicleParams, lanes: LaneBackend) -> Simulation {
         let n = 4000;
         let z: Vec<f64> = (0..n)
             .map(|i| 0.08 * (i as f64 * 0.05 * 1.7).sin() + 0.05 * (i as f64 * 0.05 * 4.3).cos())
@@ -1213,34 +1293,47 @@ mod tests {
         let track = terrain::TrackProfile::new(0.0, 0.05, z);
         let ground = terrain::Profile { gauge: vehicle.track.gauge, left: track.clone(), right: track };
         let mut sim = Simulation::new(vehicle, ground, Manoeuvre::constant(10.0), Vec::new(), 1e-3).unwrap();
-        sim.model.wide_lanes = wide_lanes;
+        sim.model.lanes = lanes;
         sim
     }
 
-    /// The road-wheel passes give the same bits 2-wide and 4-wide, so a run reproduces on a
-    /// processor without AVX. (Where the test machine has no AVX both runs take the 2-wide path.)
+    /// The road-wheel passes give the same bits on every lane backend (portable, SSE2, and AVX
+    /// where the test machine has it), so a run reproduces on any processor.
     #[test]
-    fn narrow_and_wide_lanes_give_the_same_bits() {
+    fn every_lane_backend_gives_the_same_bits() {
+        let mut backends = vec![LaneBackend::Portable];
+        #[cfg(target_arch = "x86_64")]
+        backends.push(LaneBackend::Sse2);
+        #[cfg(target_arch = "x86_64")]
+        backends.extend(numerics::lanes::Avx::detect().map(LaneBackend::Avx));
+        // the mbt's footprint (0.8 m) is a whole number of cells, its ground looked up in the lanes;
+        // the m113's (0.667 m) is not, looked up wheel by wheel
+        let mut lane_look_ups = Vec::new();
         for vehicle in [crate::presets::mbt(), crate::presets::m113()] {
-            let mut narrow = rough_run(vehicle.clone(), false);
-            let mut wide = rough_run(vehicle, wide_lanes_available());
+            let mut runs: Vec<_> = backends.iter().map(|&lanes| rough_run(vehicle.clone(), lanes)).collect();
+            lane_look_ups.push(!runs[0].model.bridged.is_empty());
             for _ in 0..2000 {
-                narrow.step().unwrap();
-                wide.step().unwrap();
+                runs.iter_mut().for_each(|run| run.step().unwrap());
             }
-            assert_eq!(narrow.state.as_vector().map(f64::to_bits), wide.state.as_vector().map(f64::to_bits));
-            assert_eq!(
-                narrow.rates.ground_force.map(f64::to_bits),
-                wide.rates.ground_force.map(f64::to_bits)
-            );
+            let (first, rest) = runs.split_first().unwrap();
+            for (run, backend) in rest.iter().zip(&backends[1..]) {
+                let bits = |sim: &Simulation| sim.state.as_vector().map(f64::to_bits);
+                assert_eq!(bits(first), bits(run), "{backend:?}");
+                assert_eq!(
+                    first.rates.ground_force.map(f64::to_bits),
+                    run.rates.ground_force.map(f64::to_bits),
+                    "{backend:?}"
+                );
+            }
         }
+        assert_eq!(lane_look_ups, [true, false]);
     }
 
     /// Lanes past the last road wheel (the m113 has 10 of 12 in three lane groups) carry no
     /// force, even over rough ground with wheels hitting their stops.
     #[test]
     fn lanes_past_the_last_wheel_stay_empty() {
-        let mut sim = rough_run(crate::presets::m113(), wide_lanes_available());
+        let mut sim = rough_run(crate::presets::m113(), LaneBackend::fastest());
         let n = sim.wheel_count();
         assert_eq!(n, 10);
         for _ in 0..2000 {

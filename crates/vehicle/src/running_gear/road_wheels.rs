@@ -1,25 +1,39 @@
 //! Every road wheel of both tracks at once: the stations' constants in structure-of-arrays form,
-//! four wheels to a [`F64x4`] lane group, and the per-wheel force work of one evaluation (arm
-//! solve, torsion bar, damper, stops, pad, contact products) written lane-wise.
+//! four wheels to a lane group, and the per-wheel work of one evaluation (arm solve, torsion bar,
+//! damper, stops, footprint ground, pad, contact products) and of one step (the wheels' heights)
+//! written lane-wise, once, against [`numerics::lanes::Lanes`].
 //!
 //! Why: that work is ≈ 150 floating-point operations per wheel with no data-dependent branch,
-//! the bulk of a step; lane-wise it runs as 2-wide (SSE2) or, where the processor has it, 4-wide
-//! (AVX) vector instructions. Both give the same bits as the scalar laws in
+//! the bulk of a step; lane-wise it runs as SSE2 or, where the processor has it, AVX vector
+//! instructions. Every backend gives the same bits as the scalar laws in
 //! [`super::road_wheel_station`] and [`super::track_contact`], which stay the definitions (the
 //! `lanes_match_the_scalar_laws` and `contact_lanes_match_the_scalar_pad_law_and_sums` tests
 //! hold the two together).
 //!
-//! Lanes past the last wheel carry zero arm length, stiffness, radius and inverse mass, so they
-//! compute finite values, and a presence of 0 keeps their pad force out of the sums whatever
-//! ground they are given.
+//! Lanes past the last wheel carry zero arm length, stiffness, radius, inverse mass and gravity, so
+//! they compute finite values and stay at rest, and a presence of 0 keeps their pad force out of
+//! the sums whatever ground they are given.
 
 use nalgebra::Matrix3;
-use numerics::lanes::{F64x4, LANES};
+use numerics::lanes::{LaneMask, Lanes, LANES};
 
 use super::road_wheel_station::RoadWheelStationParams;
 use super::track_contact::{ContactSums, TrackParams};
 use crate::params::GRAVITY;
 use crate::simulation::{Arms, MAX_WHEELS};
+
+/// rad, how far an arm may swing from its static angle before the run counts as diverged (the
+/// stops end real travel well before).
+pub(crate) const ARM_SWING_LIMIT: f64 = 1.2;
+
+/// What [`RoadWheels::arm_pass`] found of every wheel at once.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArmChecks {
+    /// Every wheel is inside the range of its precomputed footprint ground.
+    pub on_grids: bool,
+    /// Every arm is within [`ARM_SWING_LIMIT`] of its static angle (false on a NaN).
+    pub within_swing_limit: bool,
+}
 
 /// Lane groups that hold [`MAX_WHEELS`].
 const GROUPS: usize = MAX_WHEELS / LANES;
@@ -30,9 +44,12 @@ const ASIN_SERIES_LIMIT: f64 = 0.05;
 
 /// asin(x) by its Maclaurin series through x⁹, for |x| < [`ASIN_SERIES_LIMIT`].
 #[inline(always)]
-fn asin_series(x: F64x4) -> F64x4 {
+fn asin_series<V: Lanes>(x: V) -> V {
+    // x + x³·q(x²) with q in Estrin's form: a shorter chain of dependent operations than Horner's
     let x2 = x * x;
-    x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0)))))
+    let x4 = x2 * x2;
+    let q = (x2 * (3.0 / 40.0) + 1.0 / 6.0) + x4 * (x2 * (35.0 / 1152.0) + 5.0 / 112.0);
+    x * x2 * q + x
 }
 
 /// Per-wheel constants, one array each, wheel `i` at index `i` (left track front to rear, then
@@ -67,6 +84,17 @@ pub(crate) struct RoadWheels {
     /// 1 for a wheel, 0 for a padding lane: keeps padding out of the sums whatever ground it
     /// is given.
     presence: [f64; MAX_WHEELS],
+    /// m/s², gravity on a wheel (0 on a padding lane, which so stays at rest).
+    gravity: [f64; MAX_WHEELS],
+    /// rad, each arm's angle in the static equilibrium, from which [`ARM_SWING_LIMIT`] counts.
+    swing_reference: [f64; MAX_WHEELS],
+    /// Each wheel's precomputed footprint ground's cells ([`terrain::CellGrid`]); a wheel
+    /// without one has an empty range (`last` 0), a padding lane a range that always holds it.
+    grid_s0: [f64; MAX_WHEELS],
+    grid_inv_ds: [f64; MAX_WHEELS],
+    grid_last: [f64; MAX_WHEELS],
+    /// Each wheel's footprint ground, an index into the model's grounds (0 where none).
+    ground_of: [usize; MAX_WHEELS],
 }
 
 /// What the wheel passes need of the hull at this instant.
@@ -101,25 +129,38 @@ pub(crate) struct ArmPass {
     pub s_wheel: [f64; MAX_WHEELS],
     /// N, vertical suspension force on the wheel (the hull gets its opposite at the wheel centre).
     pub on_wheel: [f64; MAX_WHEELS],
+    /// Each wheel's cell on its footprint ground's grid, and its place in the cell (0..1).
+    pub cell: [i32; MAX_WHEELS],
+    pub cell_fraction: [f64; MAX_WHEELS],
 }
 
 /// Sums over the road wheels of the contact pass, lane by lane (folded in a fixed order by
 /// [`LaneSums::fold`], so the result does not depend on the instruction set).
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct LaneSums {
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LaneSums<V> {
     /// N, Σ of the suspension forces on the hull (vertical) and N·m, their moments about x, y.
-    hull_force_z: F64x4,
-    hull_moment_x: F64x4,
-    hull_moment_y: F64x4,
-    contacts: ContactSums<F64x4>,
+    hull_force_z: V,
+    hull_moment_x: V,
+    hull_moment_y: V,
+    contacts: ContactSums<V>,
 }
 
-impl LaneSums {
+impl<V: Lanes> LaneSums<V> {
+    #[inline(always)]
+    fn zeros(zero: V) -> Self {
+        LaneSums {
+            hull_force_z: zero,
+            hull_moment_x: zero,
+            hull_moment_y: zero,
+            contacts: ContactSums::zeros(zero),
+        }
+    }
+
     /// The lanes summed: the suspension's vertical force and its moments about x and y on the
     /// hull, and the contact sums.
     #[inline]
     pub fn fold(&self) -> ([f64; 3], ContactSums<f64>) {
-        let sums = |a, b, c, d| F64x4::horizontal_sums(a, b, c, d).to_array();
+        let sums = |a, b, c, d| V::horizontal_sums(a, b, c, d).to_array();
         let c = &self.contacts;
         let [fz, mx, my, normal] = sums(self.hull_force_z, self.hull_moment_x, self.hull_moment_y, c.normal);
         let [weight, rise, rise_py, rise_px] =
@@ -128,7 +169,8 @@ impl LaneSums {
             sums(c.traction_point[0], c.traction_point[1], c.traction_point[2], c.slope_load);
         let [sx, sy, sz, lx] =
             sums(c.slope_load_point[0], c.slope_load_point[1], c.slope_load_point[2], c.load_point[0]);
-        let [ly, lz, _, _] = sums(c.load_point[1], c.load_point[2], F64x4::splat(0.0), F64x4::splat(0.0));
+        // two sums wanted, the other two lanes repeat inputs and are dropped
+        let [ly, lz, _, _] = sums(c.load_point[1], c.load_point[2], c.normal, c.normal);
         let contacts = ContactSums {
             normal,
             traction_weight: weight,
@@ -173,6 +215,13 @@ impl RoadWheels {
             wheel_radius: z,
             inv_unsprung_mass: z,
             presence: z,
+            gravity: z,
+            swing_reference: z,
+            // padding lanes sit at cell 0 of a one-cell range (their s is the hull's, finite)
+            grid_s0: z,
+            grid_inv_ds: z,
+            grid_last: [1.0; MAX_WHEELS],
+            ground_of: [0; MAX_WHEELS],
         };
         for (i, (s, pivot, theta_free)) in stations.iter().enumerate() {
             w.pivot_x[i] = pivot.x;
@@ -199,8 +248,25 @@ impl RoadWheels {
             w.wheel_radius[i] = s.wheel_radius;
             w.inv_unsprung_mass[i] = 1.0 / s.unsprung_mass;
             w.presence[i] = 1.0;
+            w.gravity[i] = GRAVITY;
+            w.grid_last[i] = 0.0;
         }
         w
+    }
+
+    /// Sets the arm angles from which [`ARM_SWING_LIMIT`] counts (the static equilibrium's).
+    pub fn set_swing_reference(&mut self, theta: &[f64; MAX_WHEELS]) {
+        self.swing_reference[..self.count].copy_from_slice(&theta[..self.count]);
+    }
+
+    /// Sets wheel `i`'s footprint ground: the model's ground `ground`, on grid `grid`.
+    pub fn set_footprint_ground(&mut self, i: usize, ground: usize, grid: terrain::CellGrid) {
+        assert!(i < self.count, "no road wheel {i}");
+        self.ground_of[i] = ground;
+        self.grid_s0[i] = grid.s0;
+        self.grid_inv_ds[i] = grid.inv_ds;
+        // the lanes find cells as i32: beyond, the scalar look-up
+        self.grid_last[i] = grid.last.min(i32::MAX as f64);
     }
 
     /// Lane groups holding the wheels.
@@ -213,12 +279,12 @@ impl RoadWheels {
     /// scalar `RoadWheelStationParams::arm_torque` (kept for tests) lane-wise, operation for
     /// operation.
     #[inline(always)]
-    fn arm_torque(&self, at: usize, theta: F64x4, theta_dot: F64x4) -> F64x4 {
-        let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
+    fn arm_torque<V: Lanes>(&self, token: V::Token, at: usize, theta: V, theta_dot: V) -> V {
+        let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
         let l = ld(&self.arm_length);
         let travel = l * (ld(&self.static_arm_angle) - theta);
         let travel_rate = -l * theta_dot;
-        let zero = F64x4::splat(0.0);
+        let zero = V::splat(token, 0.0);
         let into_bump = (travel - ld(&self.bump_clearance)).max(zero);
         let into_rebound = (-travel - ld(&self.rebound_clearance)).max(zero);
         let mut resisting = into_bump * (ld(&self.bump_stiffness) + ld(&self.bump_progressive) * into_bump)
@@ -233,34 +299,37 @@ impl RoadWheels {
     }
 
     /// Arm angles from the wheel heights (updating `theta`, `cos`, `sin` from their previous
-    /// values; see `Model::evaluate`), wheel positions, and the suspension force on each wheel.
+    /// values; see `Model::evaluate`), wheel positions, the suspension force on each wheel, and
+    /// each wheel's cell on its footprint ground, and checks of all wheels at once.
     #[inline(always)]
-    pub fn arm_pass(
+    pub fn arm_pass<V: Lanes>(
         &self,
+        token: V::Token,
         hull: &HullPose,
         wheel_z: &[f64; MAX_WHEELS],
         wheel_vz: &[f64; MAX_WHEELS],
         arms: &mut Arms,
         out: &mut ArmPass,
-    ) {
+    ) -> ArmChecks {
         let r = &hull.r;
+        let mut checks = ArmChecks { on_grids: true, within_swing_limit: true };
         let (r31, r32, r33) = (r[(2, 0)], r[(2, 1)], r[(2, 2)]);
         for g in 0..self.groups() {
             let at = g * LANES;
-            let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
+            let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
             let (px, py, pz) = (ld(&self.pivot_x), ld(&self.pivot_y), ld(&self.pivot_z));
             let l = ld(&self.arm_length);
             let inv_l = ld(&self.inv_arm_length);
             // the wheel centre's height above the pivot fixes the arm angle
-            let h = ld(wheel_z) - hull.z - (r31 * px + r32 * py + r33 * pz);
+            let h = ld(wheel_z) - hull.z - (px * r31 + py * r32 + pz * r33);
             let sin_u = (-h * inv_l * hull.inv_rho).clamp(-1.0, 1.0);
-            let cos_u = (1.0 - sin_u * sin_u).sqrt();
+            let cos_u = (-(sin_u * sin_u) + 1.0).sqrt();
             let c = cos_u * hull.cos_phi + sin_u * hull.sin_phi;
             let sn = sin_u * hull.cos_phi - cos_u * hull.sin_phi;
             let (theta_in, cos_in, sin_in) = (ld(&arms.theta), ld(&arms.cos), ld(&arms.sin));
             let step = sn * cos_in - c * sin_in;
             let mut th = theta_in + asin_series(step);
-            if !step.abs().lt(F64x4::splat(ASIN_SERIES_LIMIT)).all() {
+            if !step.abs().lt(V::splat(token, ASIN_SERIES_LIMIT)).all() {
                 // a large change in one step (a start far from the last angle): the library asin
                 let (mut t, s, t0) = (th.to_array(), step.to_array(), theta_in.to_array());
                 for k in 0..LANES {
@@ -268,23 +337,79 @@ impl RoadWheels {
                         t[k] = t0[k] + s[k].asin();
                     }
                 }
-                th = F64x4::new(t);
+                th = V::from_array(token, t);
             }
             th.store(&mut arms.theta, at);
+            let swing = (th - ld(&self.swing_reference)).abs();
+            checks.within_swing_limit &= swing.lt(V::splat(token, ARM_SWING_LIMIT)).all();
             c.store(&mut arms.cos, at);
             sn.store(&mut arms.sin, at);
             // wheel centre relative to the COM, world axes (z: wheel_z − z)
             let (ax, az) = (px - l * c, pz - l * sn);
-            let x = r[(0, 0)] * ax + r[(0, 1)] * py + r[(0, 2)] * az;
-            let y = r[(1, 0)] * ax + r[(1, 1)] * py + r[(1, 2)] * az;
+            let x = ax * r[(0, 0)] + py * r[(0, 1)] + az * r[(0, 2)];
+            let y = ax * r[(1, 0)] + py * r[(1, 1)] + az * r[(1, 2)];
             x.store(&mut out.rw_x, at);
             y.store(&mut out.rw_y, at);
-            (hull.s + x * hull.ex + y * hull.ey).store(&mut out.s_wheel, at);
+            let s_wheel = x * hull.ex + hull.s + y * hull.ey;
+            s_wheel.store(&mut out.s_wheel, at);
+            let u = (s_wheel - ld(&self.grid_s0)) * ld(&self.grid_inv_ds);
+            checks.on_grids &= u.ge(V::splat(token, 0.0)).and(u.lt(ld(&self.grid_last))).all();
+            let (cell, fraction) = u.whole_and_fraction();
+            out.cell[at..at + LANES].copy_from_slice(&cell);
+            fraction.store(&mut out.cell_fraction, at);
             // ∂z_w/∂θ = ℓ(r31 sin θ − r33 cos θ) = −ℓρ·cos(θ + φ)
             let dtheta_dz = -inv_l * hull.inv_rho / cos_u;
-            let hull_point_vz = hull.vz + hull.wx * y - hull.wy * x;
+            let hull_point_vz = y * hull.wx + hull.vz - x * hull.wy;
             let theta_dot = (ld(wheel_vz) - hull_point_vz) * dtheta_dz;
-            (self.arm_torque(at, th, theta_dot) * dtheta_dz).store(&mut out.on_wheel, at);
+            (self.arm_torque(token, at, th, theta_dot) * dtheta_dz).store(&mut out.on_wheel, at);
+        }
+        checks
+    }
+
+    /// One semi-implicit Euler step of the wheels' heights: velocities from the accelerations,
+    /// heights from the new velocities.
+    #[inline(always)]
+    pub fn advance<V: Lanes>(
+        &self,
+        token: V::Token,
+        dt: f64,
+        wheel_az: &[f64; MAX_WHEELS],
+        wheel_z: &mut [f64; MAX_WHEELS],
+        wheel_vz: &mut [f64; MAX_WHEELS],
+    ) {
+        for g in 0..self.groups() {
+            let at = g * LANES;
+            let vz = V::load(token, wheel_vz, at) + V::load(token, wheel_az, at) * dt;
+            vz.store(wheel_vz, at);
+            (V::load(token, wheel_z, at) + vz * dt).store(wheel_z, at);
+        }
+    }
+
+    /// The footprint ground (elevation, slope) under each wheel, from its cell on its ground in
+    /// `grounds` (after [`Self::arm_pass`] found every wheel on its grid): four cells' coefficients
+    /// gathered into lanes at a time, straight from the grounds' tables.
+    #[inline(always)]
+    pub fn footprint_pass<V: Lanes>(
+        &self,
+        token: V::Token,
+        grounds: &[terrain::BridgedGround],
+        arm: &ArmPass,
+        ground_z: &mut [f64; MAX_WHEELS],
+        ground_slope: &mut [f64; MAX_WHEELS],
+    ) {
+        for g in 0..self.groups() {
+            let at = g * LANES;
+            let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
+            // a padding lane reads cell 0 of the first ground: harmless, its presence is 0
+            let cell = |k: usize| grounds[self.ground_of[at + k]].cell(arm.cell[at + k] as usize);
+            let [a, b, c, _] = V::transpose(token, [cell(0), cell(1), cell(2), cell(3)]);
+            let (z, slope) = terrain::BridgedGround::mean_and_slope(
+                [a, b, c],
+                ld(&arm.cell_fraction),
+                ld(&self.grid_inv_ds),
+            );
+            z.store(ground_z, at);
+            slope.store(ground_slope, at);
         }
     }
 
@@ -292,8 +417,9 @@ impl RoadWheels {
     /// accelerations, and the lane sums of suspension and contact forces.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub fn contact_pass(
+    pub fn contact_pass<V: Lanes>(
         &self,
+        token: V::Token,
         hull: &HullPose,
         pad: &TrackParams,
         wheel_z: &[f64; MAX_WHEELS],
@@ -303,12 +429,12 @@ impl RoadWheels {
         arm: &ArmPass,
         wheel_az: &mut [f64; MAX_WHEELS],
         ground_force: &mut [f64; MAX_WHEELS],
-    ) -> LaneSums {
-        let mut sums = LaneSums::default();
-        let zero = F64x4::splat(0.0);
+    ) -> LaneSums<V> {
+        let zero = V::splat(token, 0.0);
+        let mut sums = LaneSums::zeros(zero);
         for g in 0..self.groups() {
             let at = g * LANES;
-            let ld = |a: &[f64; MAX_WHEELS]| F64x4::load(a, at);
+            let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
             let (wz, sigma) = (ld(wheel_z), ld(ground_slope));
             let (x, y, on_wheel) = (ld(&arm.rw_x), ld(&arm.rw_y), ld(&arm.on_wheel));
             let radius = ld(&self.wheel_radius);
@@ -317,9 +443,9 @@ impl RoadWheels {
             sums.hull_moment_y += x * on_wheel;
             let penetration = radius - (wz - ld(ground_z));
             let rate = sigma * hull.v_fwd - ld(wheel_vz);
-            let pushing = (pad.pad_stiffness * penetration + pad.pad_damping * rate).max(zero);
+            let pushing = (penetration * pad.pad_stiffness + rate * pad.pad_damping).max(zero);
             let fc = penetration.le(zero).select(zero, pushing) * ld(&self.presence);
-            ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - GRAVITY).store(wheel_az, at);
+            ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - ld(&self.gravity)).store(wheel_az, at);
             fc.store(ground_force, at);
             // at the contact point relative to the COM; a wheel in the air adds exact zeros
             sums.contacts.add(fc, sigma, [x, y, wz - hull.z - radius]);
@@ -331,6 +457,7 @@ impl RoadWheels {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use numerics::lanes::F64x4;
 
     #[test]
     fn lanes_match_the_scalar_laws() {
@@ -358,7 +485,8 @@ mod tests {
                 let theta: [f64; LANES] = std::array::from_fn(|k| {
                     stations.get(at + k).map_or(0.0, |s| s.0.static_arm_angle) + theta_offset
                 });
-                let lanes = wheels.arm_torque(at, F64x4::new(theta), F64x4::splat(theta_dot)).to_array();
+                let lanes =
+                    wheels.arm_torque::<F64x4>((), at, F64x4::new(theta), F64x4::splat(theta_dot)).to_array();
                 for k in 0..LANES {
                     let expected = match stations.get(at + k) {
                         Some((s, _, free)) => s.arm_torque(theta[k], theta_dot, *free),
@@ -403,6 +531,8 @@ mod tests {
             rw_y: [0.0; MAX_WHEELS],
             s_wheel: [0.0; MAX_WHEELS],
             on_wheel: [0.0; MAX_WHEELS],
+            cell: [0; MAX_WHEELS],
+            cell_fraction: [0.0; MAX_WHEELS],
         };
         // pressing, lifted off, pressing but pulling back fast enough to let go, on slopes
         for (i, (gap, vz, slope)) in [
@@ -426,7 +556,8 @@ mod tests {
         }
         let mut wheel_az = [0.0; MAX_WHEELS];
         let mut ground_force = [0.0; MAX_WHEELS];
-        let sums = wheels.contact_pass(
+        let sums = wheels.contact_pass::<F64x4>(
+            (),
             &hull,
             &pad,
             &wheel_z,

@@ -60,7 +60,8 @@ impl TrackParams {
 /// of scalar and vector sums carry every contact.
 ///
 /// `T` is `f64` for contacts one at a time (the hull wheels, the folded total) or
-/// [`numerics::lanes::F64x4`] for four road wheels at once: one definition of the sums for both.
+/// a [`numerics::lanes::Lanes`] backend for four road wheels at once: one definition of the sums
+/// for both.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct ContactSums<T> {
     /// N, Σ n_k.
@@ -82,11 +83,27 @@ pub(crate) struct ContactSums<T> {
 }
 
 impl<T: Lane> ContactSums<T> {
+    /// No contacts yet (`zero` is T's zero).
+    #[inline(always)]
+    pub fn zeros(zero: T) -> Self {
+        ContactSums {
+            normal: zero,
+            traction_weight: zero,
+            traction_rise: zero,
+            traction_point: [zero; 3],
+            traction_rise_point: (zero, zero),
+            slope_load: zero,
+            slope_load_point: [zero; 3],
+            load_point: [zero; 3],
+        }
+    }
+
     /// Adds a contact of normal load `normal` (N; 0 adds exact zeros) on ground of slope `slope`
     /// at `point` (m, relative to the COM, world axes).
     #[inline(always)]
     pub fn add(&mut self, normal: T, slope: T, point: [T; 3]) {
-        let a = normal / (T::splat(1.0) + slope * slope).sqrt();
+        // the secant from the slope alone, ahead of the load
+        let a = normal * (slope * slope + 1.0).sqrt().recip();
         let a_slope = a * slope;
         let slope_load = slope * normal;
         self.normal += normal;
