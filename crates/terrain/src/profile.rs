@@ -316,7 +316,14 @@ impl CellGrid {
     /// The cell coordinate of `s`.
     #[inline(always)]
     pub fn cell_coordinate(&self, s: f64) -> f64 {
-        (s - self.s0) * self.inv_ds
+        Self::coordinate_of(s, self.s0, self.inv_ds)
+    }
+
+    /// The cell coordinate of `s` on a grid starting at `s0` with `inv_ds` cells per metre: on one
+    /// value (`f64`) or on several lanes (each its own grid).
+    #[inline(always)]
+    pub fn coordinate_of<T: Lane>(s: T, s0: T, inv_ds: T) -> T {
+        (s - s0) * inv_ds
     }
 }
 

@@ -110,10 +110,11 @@ pub(crate) fn rotate_by_body_vector(q: &Quaternion<f64>, phi: &Vector3<f64>) -> 
     let angle2 = phi.norm_squared();
     let h2 = 0.25 * angle2; // (angle/2)²
     let (c, s_over_angle) = if h2 < 1e-4 {
-        // cos h and sin(h)/(2h) to O(h⁸): below 1e-19 for h < 0.01
+        // cos h and sin(h)/(2h) to O(h⁸): below 1e-19 for h < 0.01; Horner with the factorials'
+        // reciprocals, since a division sits on the step's critical path for ≈ 15 cycles
         (
-            1.0 - h2 / 2.0 + h2 * h2 / 24.0 - h2 * h2 * h2 / 720.0,
-            0.5 * (1.0 - h2 / 6.0 + h2 * h2 / 120.0 - h2 * h2 * h2 / 5040.0),
+            1.0 + h2 * (-0.5 + h2 * (1.0 / 24.0 - h2 * (1.0 / 720.0))),
+            0.5 * (1.0 + h2 * (-1.0 / 6.0 + h2 * (1.0 / 120.0 - h2 * (1.0 / 5040.0)))),
         )
     } else {
         let angle = angle2.sqrt();

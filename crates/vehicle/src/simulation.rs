@@ -15,9 +15,10 @@
 //! attitude by the exact exponential of ω·dt. Arm angles are tracked incrementally (Newton on the
 //! arm constraint from the previous angle, no trigonometry), and loads are averaged over each step
 //! so impulses are exact. The road wheels' share of an evaluation runs lane-wise on all wheels at
-//! once (`running_gear::road_wheels`) on a `numerics::lanes` backend: AVX where the processor has it,
-//! SSE2 on any other x86-64, plain arrays elsewhere, all with the same bits. [`Integrator::Rk4`] (four evaluations, exact arm geometry) is the
-//! reference of the step-size study (docs/step-size-study.md).
+//! once (`running_gear::road_wheels`) on a `numerics::lanes` backend: AVX where the processor has
+//! it, SSE2 on any other x86-64, plain arrays elsewhere, all with the same bits.
+//! [`Integrator::Rk4`] (four evaluations, exact arm geometry) is the reference of the step-size
+//! study (docs/step-size-study.md).
 
 use nalgebra::{Matrix3, Quaternion, SVector, Vector3};
 
@@ -270,6 +271,48 @@ struct Engine {
     moment_per_phase: Vector3<f64>,
 }
 
+/// `work` compiled for AVX: four lanes to an instruction, the same operations as on the other
+/// backends and so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn run_avx<W: LaneWork>(token: Avx, work: W) -> W::Output {
+    work.run::<Avx4>(token)
+}
+
+/// [`Model::road_wheel_forces_lanes`] as [`LaneWork`].
+struct RoadWheelForces<'a> {
+    model: &'a Model,
+    hull: &'a HullPose,
+    st: &'a State,
+    arms: &'a mut Arms,
+    out: &'a mut Rates,
+}
+
+impl LaneWork for RoadWheelForces<'_> {
+    type Output = ([f64; 3], ContactSums<f64>);
+    #[inline(always)]
+    fn run<V: Lanes>(self, token: V::Token) -> Self::Output {
+        self.model.road_wheel_forces_lanes::<V>(token, self.hull, self.st, self.arms, self.out)
+    }
+}
+
+/// [`RoadWheels::advance`] as [`LaneWork`]: one semi-implicit Euler step of the wheels' heights.
+struct AdvanceWheels<'a> {
+    wheels: &'a RoadWheels,
+    dt: f64,
+    az: &'a [f64; MAX_WHEELS],
+    z: &'a mut [f64; MAX_WHEELS],
+    vz: &'a mut [f64; MAX_WHEELS],
+}
+
+impl LaneWork for AdvanceWheels<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<V: Lanes>(self, token: V::Token) {
+        self.wheels.advance::<V>(token, self.dt, self.az, self.z, self.vz)
+    }
+}
+
 /// The immutable physics of one run.
 #[derive(Debug, Clone)]
 pub(crate) struct Model {
@@ -322,7 +365,26 @@ enum LaneBackend {
     Avx(numerics::lanes::Avx),
 }
 
+/// Work written once over the lane backends ([`LaneBackend::run`] picks one).
+trait LaneWork {
+    type Output;
+    fn run<V: Lanes>(self, token: V::Token) -> Self::Output;
+}
+
 impl LaneBackend {
+    /// `work` on this backend's instructions.
+    #[inline]
+    fn run<W: LaneWork>(self, work: W) -> W::Output {
+        match self {
+            LaneBackend::Portable => work.run::<F64x4>(()),
+            #[cfg(target_arch = "x86_64")]
+            LaneBackend::Sse2 => work.run::<Sse2x2>(()),
+            // SAFETY: the token shows the processor has AVX
+            #[cfg(target_arch = "x86_64")]
+            LaneBackend::Avx(token) => unsafe { run_avx(token, work) },
+        }
+    }
+
     /// The widest this processor runs.
     fn fastest() -> Self {
         #[cfg(target_arch = "x86_64")]
@@ -537,42 +599,8 @@ impl Model {
     }
 
     /// The road wheels' share of an evaluation: arm angles (into `arms`), wheel accelerations,
-    /// suspension and pad forces (into `out`), and their sums on the hull.
-    #[inline]
-    fn road_wheel_forces(
-        &self,
-        hull: &HullPose,
-        st: &State,
-        arms: &mut Arms,
-        out: &mut Rates,
-    ) -> ([f64; 3], ContactSums<f64>) {
-        match self.lanes {
-            LaneBackend::Portable => self.road_wheel_forces_lanes::<F64x4>((), hull, st, arms, out),
-            #[cfg(target_arch = "x86_64")]
-            LaneBackend::Sse2 => self.road_wheel_forces_lanes::<Sse2x2>((), hull, st, arms, out),
-            // SAFETY: the token shows the processor has AVX
-            #[cfg(target_arch = "x86_64")]
-            LaneBackend::Avx(token) => unsafe { self.road_wheel_forces_avx(token, hull, st, arms, out) },
-        }
-    }
-
-    /// [`Self::road_wheel_forces_lanes`] compiled for AVX: four lanes to an instruction instead of
-    /// two, the same operations and so the same bits.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn road_wheel_forces_avx(
-        &self,
-        token: Avx,
-        hull: &HullPose,
-        st: &State,
-        arms: &mut Arms,
-        out: &mut Rates,
-    ) -> ([f64; 3], ContactSums<f64>) {
-        self.road_wheel_forces_lanes::<Avx4>(token, hull, st, arms, out)
-    }
-
-    /// The suspension's vertical force and moments about x and y on the hull, and the contact
-    /// sums, summed over the wheels.
+    /// suspension and pad forces (into `out`); returns the suspension's vertical force and moments
+    /// about x and y on the hull, and the contact sums, summed over the wheels.
     #[inline(always)]
     fn road_wheel_forces_lanes<V: Lanes>(
         &self,
@@ -586,7 +614,6 @@ impl Model {
         let pass = &mut out.wheel_pass;
         let checks = rw.arm_pass::<V>(token, hull, &st.wheel_z, &st.wheel_vz, arms, pass);
         out.arms_within_swing_limit = checks.within_swing_limit;
-        // the look-ups are gathers: scalar
         if checks.on_grids {
             // every wheel on its precomputed ground, its cell found in the lanes
             rw.footprint_pass::<V>(token, &self.bridged, pass, &mut out.ground_z, &mut out.ground_slope);
@@ -609,42 +636,6 @@ impl Model {
             &mut out.ground_force,
         )
         .fold()
-    }
-
-    /// One semi-implicit Euler step of the road wheels' heights from their accelerations.
-    #[inline]
-    fn advance_wheels(
-        &self,
-        dt: f64,
-        wheel_az: &[f64; MAX_WHEELS],
-        wheel_z: &mut [f64; MAX_WHEELS],
-        wheel_vz: &mut [f64; MAX_WHEELS],
-    ) {
-        let rw = &self.road_wheels;
-        match self.lanes {
-            LaneBackend::Portable => rw.advance::<F64x4>((), dt, wheel_az, wheel_z, wheel_vz),
-            #[cfg(target_arch = "x86_64")]
-            LaneBackend::Sse2 => rw.advance::<Sse2x2>((), dt, wheel_az, wheel_z, wheel_vz),
-            // SAFETY: the token shows the processor has AVX
-            #[cfg(target_arch = "x86_64")]
-            LaneBackend::Avx(token) => unsafe {
-                self.advance_wheels_avx(token, dt, wheel_az, wheel_z, wheel_vz)
-            },
-        }
-    }
-
-    /// [`Self::advance_wheels`] compiled for AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn advance_wheels_avx(
-        &self,
-        token: Avx,
-        dt: f64,
-        wheel_az: &[f64; MAX_WHEELS],
-        wheel_z: &mut [f64; MAX_WHEELS],
-        wheel_vz: &mut [f64; MAX_WHEELS],
-    ) {
-        self.road_wheels.advance::<Avx4>(token, dt, wheel_az, wheel_z, wheel_vz)
     }
 
     /// Arm angles from the state by the exact inverse of the arm geometry (trigonometric).
@@ -706,7 +697,8 @@ impl Model {
             s: st.s,
             v_fwd,
         };
-        let (hull_force, mut contacts) = self.road_wheel_forces(&hull, st, arms, out);
+        let (hull_force, mut contacts) =
+            self.lanes.run(RoadWheelForces { model: self, hull: &hull, st, arms, out });
         let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + hull_force[0]);
         let mut moment = Vector3::new(hull_force[1], hull_force[2], 0.0);
         let pad = &self.track;
@@ -988,7 +980,6 @@ pub struct Simulation {
     steps: u64,
     dt: f64,
     integrator: Integrator,
-    static_theta: [f64; MAX_WHEELS],
     /// s, time of the last shot [`Self::fire`] fired.
     last_shot: Option<f64>,
 }
@@ -1018,9 +1009,7 @@ impl Simulation {
         }
         let mut model = Model::new(&vehicle, terrain, manoeuvre, &events, dt)?;
         let (state, mut arms) = model.equilibrium()?;
-        let mut static_theta = [0.0; MAX_WHEELS];
-        static_theta[..model.n()].copy_from_slice(&arms.theta[..model.n()]);
-        model.road_wheels.set_swing_reference(&static_theta);
+        model.road_wheels.set_equilibrium_angles(&arms.theta);
         let mut rates = Rates::default();
         model.evaluate(0.0, dt, &state, &mut arms, &mut rates);
         Ok(Simulation {
@@ -1031,7 +1020,6 @@ impl Simulation {
             steps: 0,
             dt,
             integrator: Integrator::default(),
-            static_theta,
             last_shot: None,
         })
     }
@@ -1116,7 +1104,14 @@ impl Simulation {
                 st.vel += ra.accel * dt;
                 st.omega += ra.alpha * dt;
                 st.v_cmd += ra.v_cmd_dot * dt;
-                self.model.advance_wheels(dt, &ra.wheel_az, &mut st.wheel_z, &mut st.wheel_vz);
+                let wheels = &self.model.road_wheels;
+                self.model.lanes.run(AdvanceWheels {
+                    wheels,
+                    dt,
+                    az: &ra.wheel_az,
+                    z: &mut st.wheel_z,
+                    vz: &mut st.wheel_vz,
+                });
                 let (hx, hy) = ra.heading;
                 st.s += (st.vel.x * hx + st.vel.y * hy) * dt;
                 st.s_ref += st.v_cmd * dt;
@@ -1140,41 +1135,32 @@ impl Simulation {
     fn check(&self, t: f64) -> Result<(), VehicleError> {
         let st = &self.state;
         let (accel, alpha) = (&self.rates.accel, &self.rates.alpha);
-        // the road-wheel lanes checked the arms; a NaN anywhere in a wheel's state reaches the
-        // hull's accelerations through its suspension force in the same evaluation
-        if self.rates.arms_within_swing_limit
-            && st.pos.z.is_finite()
-            && accel.z.is_finite()
-            && alpha.x.is_finite()
-            && alpha.y.is_finite()
-            && st.omega.norm_squared() <= 30.0 * 30.0
-            && st.vel.z.abs() <= 30.0
-        {
-            return Ok(());
-        }
-        let n = self.model.n();
-        // a plain comparison rather than f64::max, whose NaN handling costs a blend per wheel; a
-        // NaN is passed over by both, and the finite checks below catch it
-        let worst_arm = (self.arms.theta[..n].iter().zip(&self.static_theta[..n]))
-            .map(|(theta, static_theta)| (theta - static_theta).abs())
-            .fold(0.0, |worst, swing| if swing > worst { swing } else { worst });
         // a NaN anywhere in a wheel's state reaches the hull's accelerations through its
         // suspension force in the same evaluation
-        let what = if !(worst_arm.is_finite()
-            && st.pos.z.is_finite()
-            && self.rates.accel.z.is_finite()
-            && self.rates.alpha.x.is_finite()
-            && self.rates.alpha.y.is_finite())
-        {
+        let finite =
+            st.pos.z.is_finite() && accel.z.is_finite() && alpha.x.is_finite() && alpha.y.is_finite();
+        let spin = st.omega.norm_squared() > 30.0 * 30.0;
+        let vertical = st.vel.z.abs() > 30.0;
+        // the road-wheel lanes checked the arms all at once; wheel by wheel only to say which
+        if finite && !spin && !vertical && self.rates.arms_within_swing_limit {
+            return Ok(());
+        }
+        let what = if !finite {
             Some("the state became NaN or infinite".to_string())
-        } else if st.omega.norm_squared() > 30.0 * 30.0 {
+        } else if spin {
             Some(format!("hull angular velocity {:.1} rad/s", st.omega.norm()))
-        } else if st.vel.z.abs() > 30.0 {
+        } else if vertical {
             Some(format!("hull vertical velocity {:.1} m/s", st.vel.z))
-        } else if worst_arm > ARM_SWING_LIMIT {
-            Some(format!("a road-wheel arm swung {worst_arm:.2} rad from its static angle"))
         } else {
-            None
+            let n = self.model.n();
+            let static_theta = self.model.road_wheels.equilibrium_angles();
+            let worst_arm = (self.arms.theta[..n].iter().zip(&static_theta[..n]))
+                .map(|(theta, static_theta)| (theta - static_theta).abs())
+                .fold(0.0, f64::max);
+            // (the lanes' test also trips when a padding lane, which follows the hull's pitch,
+            // passes the limit: then no arm did)
+            (worst_arm > ARM_SWING_LIMIT)
+                .then(|| format!("a road-wheel arm swung {worst_arm:.2} rad from its static angle"))
         };
         match what {
             None => Ok(()),
@@ -1232,15 +1218,17 @@ impl Simulation {
     /// Every road wheel now, in [`Self::wheel`]'s order.
     pub fn wheels(&self) -> impl ExactSizeIterator<Item = WheelSample> + '_ {
         let n = self.model.n();
-        self.model.wheels.iter().zip(&self.static_theta[..n]).enumerate().map(|(i, (w, static_theta))| {
-            let ground_force = self.rates.ground_force[i];
-            WheelSample {
-                travel: w.station.arm_length * (static_theta - self.arms.theta[i]),
-                force: -self.rates.wheel_pass.on_wheel[i],
-                ground_force,
-                in_contact: ground_force > 0.0,
-            }
-        })
+        self.model.wheels.iter().zip(&self.model.road_wheels.equilibrium_angles()[..n]).enumerate().map(
+            |(i, (w, static_theta))| {
+                let ground_force = self.rates.ground_force[i];
+                WheelSample {
+                    travel: w.station.arm_length * (static_theta - self.arms.theta[i]),
+                    force: -self.rates.wheel_pass.on_wheel[i],
+                    ground_force,
+                    in_contact: ground_force > 0.0,
+                }
+            },
+        )
     }
 
     /// J, mechanical energy (kinetic + gravitational + elastic in torsion bars, stops and pads).
@@ -1301,11 +1289,7 @@ mod tests {
     /// where the test machine has it), so a run reproduces on any processor.
     #[test]
     fn every_lane_backend_gives_the_same_bits() {
-        let mut backends = vec![LaneBackend::Portable];
-        #[cfg(target_arch = "x86_64")]
-        backends.push(LaneBackend::Sse2);
-        #[cfg(target_arch = "x86_64")]
-        backends.extend(numerics::lanes::Avx::detect().map(LaneBackend::Avx));
+        let backends = lane_backends();
         // the mbt's footprint (0.8 m) is a whole number of cells, its ground looked up in the lanes;
         // the m113's (0.667 m) is not, looked up wheel by wheel
         let mut lane_look_ups = Vec::new();
@@ -1327,6 +1311,77 @@ mod tests {
             }
         }
         assert_eq!(lane_look_ups, [true, false]);
+    }
+
+    /// Every lane backend the test machine runs.
+    fn lane_backends() -> Vec<LaneBackend> {
+        [
+            Some(LaneBackend::Portable),
+            #[cfg(target_arch = "x86_64")]
+            Some(LaneBackend::Sse2),
+            #[cfg(target_arch = "x86_64")]
+            numerics::lanes::Avx::detect().map(LaneBackend::Avx),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// The footprint ground the lanes gather and evaluate is the scalar look-up's, bit for bit,
+    /// wheel by wheel, on two different track lines (so a wheel reading the other line's ground,
+    /// or another wheel's cell, shows), on every backend; at the start, where the rear wheels stand
+    /// before the profile's first sample, the scalar path serves the whole evaluation.
+    #[test]
+    fn lane_footprint_ground_is_the_scalar_look_up() {
+        let vehicle = crate::presets::mbt();
+        let line = |phase: f64| {
+            let z =
+                (0..4000).map(|i| 0.08 * (i as f64 * 0.085 + phase).sin() + 0.01 * (i as f64 * 0.9).cos());
+            terrain::TrackProfile::new(0.0, 0.05, z.collect())
+        };
+        let ground = terrain::Profile { gauge: vehicle.track.gauge, left: line(0.0), right: line(1.3) };
+        for lanes in lane_backends() {
+            let mut sim =
+                Simulation::new(vehicle.clone(), ground.clone(), Manoeuvre::constant(10.0), Vec::new(), 1e-3)
+                    .unwrap();
+            sim.model.lanes = lanes;
+            let n = sim.wheel_count();
+            let mut on_grids = 0;
+            for step in 0..1500 {
+                sim.step().unwrap();
+                let s_wheel = &sim.rates.wheel_pass.s_wheel;
+                on_grids += usize::from(s_wheel[..n].iter().all(|&s| s >= 0.0));
+                for (i, wheel) in sim.model.wheels.iter().enumerate() {
+                    let (z, slope) = sim.model.wheel_ground(wheel, s_wheel[i]);
+                    let lane = (sim.rates.ground_z[i], sim.rates.ground_slope[i]);
+                    assert_eq!(lane.0.to_bits(), z.to_bits(), "{lanes:?} step {step} wheel {i}");
+                    assert_eq!(lane.1.to_bits(), slope.to_bits(), "{lanes:?} step {step} wheel {i}");
+                }
+            }
+            assert!(on_grids > 1000 && on_grids < 1500, "{on_grids} evaluations on the grids");
+        }
+    }
+
+    /// A road wheel thrown 0.55 m up (its arm, 0.45 m long and 0.45 rad below the hull's x axis
+    /// at rest, then points 0.9 rad above it: a swing of ≈ 1.35 rad) is reported as an arm swung
+    /// past the divergence limit, with the time, on every backend (the lanes' swing test trips,
+    /// the wheel-by-wheel check names it).
+    #[test]
+    fn an_arm_swung_past_its_limit_is_reported() {
+        for lanes in lane_backends() {
+            let mut sim = rough_run(crate::presets::mbt(), lanes);
+            for _ in 0..100 {
+                sim.step().unwrap();
+            }
+            sim.state.wheel_z[2] += 0.55;
+            let error = sim.step().unwrap_err();
+            let text = error.to_string();
+            assert!(
+                matches!(&error, VehicleError::Diverged { what, .. } if what.contains("arm swung")),
+                "{lanes:?}: {text}"
+            );
+            assert!(text.contains("0.101"), "{text}");
+        }
     }
 
     /// Lanes past the last road wheel (the m113 has 10 of 12 in three lane groups) carry no

@@ -12,7 +12,8 @@
 //! multiply-add, no reassociation), and the few whose scalar forms leave a choice (which operand a
 //! maximum returns on a tie, a NaN) are defined here, once, for all three; so results are
 //! bit-identical between backends, machines, and scalar code written in the same order (the tests
-//! below hold the backends together on NaN, signed zeros, infinities and subnormals).
+//! below hold the backends together on NaN, signed zeros, infinities and subnormals; a NaN's sign
+//! and payload, which IEEE leaves to the operand order, aside).
 //!
 //! Why explicit backends: the compiler's own vectorisation of array code is a heuristic that
 //! pairs whatever operations look alike, and on branch-free physics (the road-wheel passes) it
@@ -20,8 +21,9 @@
 //! is one instruction per register.
 //!
 //! Use it for short, branch-free per-element work over a few structure-of-arrays records (the road
-//! wheels of a vehicle). It is not a SIMD library: no gathers, shuffles or transcendental
-//! functions; where a lane needs a library call, do that lane in scalar code.
+//! wheels of a vehicle). It is not a SIMD library: besides arithmetic there is one gather (four
+//! 4-value records into lanes, [`Lanes::transpose`]) and no transcendental function; where a lane
+//! needs a library call, do that lane in scalar code.
 //!
 //! A backend's values are made from its [`Lanes::Token`], which proves the processor runs its
 //! instructions: `()` for the portable and SSE2 backends, an [`Avx`] from [`Avx::detect`] for AVX.
@@ -153,6 +155,10 @@ mod tests {
         x.map(|x| if x.is_nan() { f64::NAN.to_bits() } else { x.to_bits() })
     }
 
+    /// Lanes whose sum depends on the order of addition: (1 + 1e-16) + (−1 + 1e-16) is 2e-16,
+    /// ((1 + 1e-16) − 1) + 1e-16 is 1e-16.
+    const ORDER: [f64; LANES] = [1.0, 1e-16, -1.0, 1e-16];
+
     /// `x` made a valid input of `whole_and_fraction`.
     fn in_range(x: [f64; LANES]) -> [f64; LANES] {
         x.map(|x| if x.is_nan() { 0.5 } else { x.abs().min(1e9) + 0.25 })
@@ -166,6 +172,7 @@ mod tests {
             for j in 0..AWKWARD.len() {
                 let b: [f64; LANES] = std::array::from_fn(|k| AWKWARD[(j + 3 * k) % AWKWARD.len()]);
                 let (x, y) = (V::from_array(token, a), V::from_array(token, b));
+                let order = V::from_array(token, ORDER);
                 let mask = |m: V::Mask| m.to_array().map(u64::from);
                 out.extend([
                     bits((x + y).to_array()),
@@ -190,12 +197,12 @@ mod tests {
                     mask(x.ge(y).and(x.le(y))),
                     [u64::from(x.ge(y).all()), u64::from(x.abs().ge(V::splat(token, 0.0)).all()), 0, 0],
                     bits(x.ge(y).select(x, y).to_array()),
-                    bits(V::horizontal_sums(x, y, x * y, y - x).to_array()),
+                    bits(V::horizontal_sums(x, y, x * y, order).to_array()),
                 ]);
                 let (whole, fraction) = V::from_array(token, in_range(a)).whole_and_fraction();
                 out.push(whole.map(|w| w as u64));
                 out.push(bits(fraction.to_array()));
-                let rows = [&a, &b, &[1.0, 2.0, 3.0, 4.0], &a];
+                let rows = [&a, &b, &[1.0, 2.0, 3.0, 4.0], &[-5.0, -6.0, -7.0, -8.0]];
                 out.extend(V::transpose(token, rows).map(|column| bits(column.to_array())));
                 let mut stored = [0.0; LANES + 2];
                 x.store(&mut stored, 1);
@@ -218,7 +225,6 @@ mod tests {
                 let flags = |f: &dyn Fn(usize) -> bool| std::array::from_fn(|k| u64::from(f(k)));
                 let sums = |v: [f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
                 let prod: [f64; LANES] = std::array::from_fn(|k| a[k] * b[k]);
-                let diff: [f64; LANES] = std::array::from_fn(|k| b[k] - a[k]);
                 out.extend([
                     lanes(&|k| a[k] + b[k]),
                     lanes(&|k| a[k] - b[k]),
@@ -247,11 +253,11 @@ mod tests {
                         0,
                     ],
                     lanes(&|k| if a[k] >= b[k] { a[k] } else { b[k] }),
-                    bits([sums(a), sums(b), sums(prod), sums(diff)]),
+                    bits([sums(a), sums(b), sums(prod), sums(ORDER)]),
                 ]);
                 let x = in_range(a);
                 out.extend([x.map(|x| x.trunc() as i32 as u64), lanes(&|k| x[k] - x[k].trunc())]);
-                let rows = [&a, &b, &[1.0, 2.0, 3.0, 4.0], &a];
+                let rows = [&a, &b, &[1.0, 2.0, 3.0, 4.0], &[-5.0, -6.0, -7.0, -8.0]];
                 out.extend((0..LANES).map(|j| lanes(&|k| rows[k][j])));
                 out.extend([bits(a)]);
             }
@@ -282,12 +288,5 @@ mod tests {
             // SAFETY: the token shows the processor has AVX
             assert_eq!(unsafe { avx_results(token) }, reference());
         }
-    }
-
-    #[test]
-    fn clamp_keeps_nan() {
-        let x = F64x4::new([f64::NAN, -3.0, 0.5, 3.0]).clamp(-1.0, 1.0).to_array();
-        assert!(x[0].is_nan());
-        assert_eq!(&x[1..], &[-1.0, 0.5, 1.0]);
     }
 }

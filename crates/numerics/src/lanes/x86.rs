@@ -42,12 +42,12 @@ pub struct AvxMask(__m256d);
 const SIGN: f64 = -0.0;
 
 #[inline(always)]
-fn halves(values: &[f64], at: usize) -> &[f64; LANES] {
+fn four_at(values: &[f64], at: usize) -> &[f64; LANES] {
     values[at..at + LANES].try_into().expect("four lanes")
 }
 
 #[inline(always)]
-fn halves_mut(values: &mut [f64], at: usize) -> &mut [f64; LANES] {
+fn four_at_mut(values: &mut [f64], at: usize) -> &mut [f64; LANES] {
     (&mut values[at..at + LANES]).try_into().expect("four lanes")
 }
 
@@ -95,14 +95,14 @@ impl Lanes for Sse2x2 {
 
     #[inline(always)]
     fn load(_: (), values: &[f64], at: usize) -> Self {
-        let v = halves(values, at);
+        let v = four_at(values, at);
         // and `v` holds four f64, read unaligned
         unsafe { Sse2x2([_mm_loadu_pd(v.as_ptr()), _mm_loadu_pd(v.as_ptr().add(2))]) }
     }
 
     #[inline(always)]
     fn store(self, values: &mut [f64], at: usize) {
-        let v = halves_mut(values, at);
+        let v = four_at_mut(values, at);
         // and `v` holds four f64, written unaligned
         unsafe {
             _mm_storeu_pd(v.as_mut_ptr(), self.0[0]);
@@ -171,9 +171,9 @@ impl Lanes for Sse2x2 {
         // lanes 0–1 of each column from rows 0 and 1, lanes 2–3 from rows 2 and 3
         unsafe {
             // and each row holds four f64, read unaligned
-            let halves = |row: &[f64; LANES]| (_mm_loadu_pd(row.as_ptr()), _mm_loadu_pd(row.as_ptr().add(2)));
-            let ((r0a, r0b), (r1a, r1b)) = (halves(rows[0]), halves(rows[1]));
-            let ((r2a, r2b), (r3a, r3b)) = (halves(rows[2]), halves(rows[3]));
+            let pair = |row: &[f64; LANES]| (_mm_loadu_pd(row.as_ptr()), _mm_loadu_pd(row.as_ptr().add(2)));
+            let ((r0a, r0b), (r1a, r1b)) = (pair(rows[0]), pair(rows[1]));
+            let ((r2a, r2b), (r3a, r3b)) = (pair(rows[2]), pair(rows[3]));
             [
                 Sse2x2([_mm_unpacklo_pd(r0a, r1a), _mm_unpacklo_pd(r2a, r3a)]),
                 Sse2x2([_mm_unpackhi_pd(r0a, r1a), _mm_unpackhi_pd(r2a, r3a)]),
@@ -188,6 +188,7 @@ impl Lanes for Sse2x2 {
         let mut whole = [0; LANES];
         let fraction = unsafe {
             let (low, high) = (_mm_cvttpd_epi32(self.0[0]), _mm_cvttpd_epi32(self.0[1]));
+            // and `whole` holds four i32, written unaligned
             _mm_storeu_si128(whole.as_mut_ptr().cast(), _mm_unpacklo_epi64(low, high));
             Sse2x2([
                 _mm_sub_pd(self.0[0], _mm_cvtepi32_pd(low)),
@@ -302,14 +303,14 @@ impl Lanes for Avx4 {
 
     #[inline(always)]
     fn load(_: Avx, values: &[f64], at: usize) -> Self {
-        let v = halves(values, at);
+        let v = four_at(values, at);
         // and `v` holds four f64, read unaligned
         Avx4(unsafe { _mm256_loadu_pd(v.as_ptr()) })
     }
 
     #[inline(always)]
     fn store(self, values: &mut [f64], at: usize) {
-        let v = halves_mut(values, at);
+        let v = four_at_mut(values, at);
         // and `v` holds four f64, written unaligned
         unsafe { _mm256_storeu_pd(v.as_mut_ptr(), self.0) }
     }

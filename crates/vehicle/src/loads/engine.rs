@@ -110,19 +110,27 @@ impl StepPhase {
     #[inline]
     pub fn mean(&self, t0: f64, t1: f64) -> f64 {
         let span = t1 - t0;
-        // one of the run's steps: starts at k·dt exactly, lasts dt but for the rounding of t1
-        // (≤ 1e-12 s in an hour)
+        // one of the run's steps: its span is dt but for the rounding of t1 (≤ 1e-12 s in an hour;
+        // the nominal dt within 1e-6 of it is then used)
         if (span - self.dt).abs() <= 1e-6 * self.dt {
-            // through u32: a clamp and one instruction; a step beyond the tables fails the test below
-            let k = (t0 * self.inv_dt + 0.5) as u32 as usize;
-            if k < PHASE_FINE * PHASE_COARSE && k as f64 * self.dt == t0 {
-                let (cos_a, sin_a) = self.coarse[k / PHASE_FINE];
-                let (cos_b, sin_b) = self.fine[k % PHASE_FINE];
-                return (sin_a * cos_b + cos_a * sin_b) * self.step_sinc;
-            }
-            return (0.5 * self.omega * (t0 + t1)).sin() * self.step_sinc;
+            let midpoint = self.tabled_step_sine(t0).unwrap_or_else(|| (0.5 * self.omega * (t0 + t1)).sin());
+            return midpoint * self.step_sinc;
         }
         (0.5 * self.omega * (t0 + t1)).sin() * sinc(0.5 * self.omega * span)
+    }
+
+    /// sin(ω·dt·(k + ½)) from the tables when `t0` is the start `k·dt` of step `k` (computed as
+    /// the run computes it) within their range.
+    #[inline]
+    fn tabled_step_sine(&self, t0: f64) -> Option<f64> {
+        // through u32: a clamp and one instruction; a step beyond the tables fails the test below
+        let k = (t0 * self.inv_dt + 0.5) as u32 as usize;
+        if k < PHASE_FINE * PHASE_COARSE && k as f64 * self.dt == t0 {
+            let (cos_a, sin_a) = self.coarse[k / PHASE_FINE];
+            let (cos_b, sin_b) = self.fine[k % PHASE_FINE];
+            return Some(sin_a * cos_b + cos_a * sin_b);
+        }
+        None
     }
 }
 
@@ -137,26 +145,28 @@ mod tests {
         let omega = 2.0 * std::f64::consts::PI * 173.3;
         let dt = 1e-3;
         let phase = StepPhase::new(omega, dt);
-        let mut worst: f64 = 0.0;
-        for k in (0..PHASE_FINE * PHASE_COARSE + 5000).step_by(997).chain(0..5000) {
+        let steps = PHASE_FINE * PHASE_COARSE;
+        for k in (0..steps).step_by(997).chain(0..5000).chain([steps - 1]) {
             let t0 = k as f64 * dt;
             let mid = omega * dt * (k as f64 + 0.5);
-            let expected = mid.sin() * phase.step_sinc;
-            let error = (phase.mean(t0, t0 + dt) - expected).abs();
+            let tabled = phase.tabled_step_sine(t0).expect("a step start within the tables");
             let allowed = 4.0 * f64::EPSILON * (1.0 + mid);
-            assert!(error <= allowed, "step {k}: off by {error:e}, allowed {allowed:e}");
-            worst = worst.max(error / (1.0 + mid));
+            assert!((tabled - mid.sin()).abs() <= allowed, "step {k}: {tabled} against {}", mid.sin());
+            assert_eq!(phase.mean(t0, t0 + dt), tabled * phase.step_sinc);
         }
-        assert!(worst > 0.0, "the tables should not reproduce the library to the bit everywhere");
+        // past the tables, and at a time that is no step's start: the library sine
+        for t0 in [steps as f64 * dt, 2.5e-4, 0.1234567] {
+            assert_eq!(phase.tabled_step_sine(t0), None, "{t0}");
+            let expected = (0.5 * omega * (2.0 * t0 + dt)).sin() * phase.step_sinc;
+            assert_eq!(phase.mean(t0, t0 + dt), expected);
+        }
         // the exact mean of sin over a step, against the midpoint form
-        let (t0, t1) = (0.123, 0.123 + dt);
+        let (t0, t1) = (123.0 * dt, 124.0 * dt);
         let exact = ((omega * t0).cos() - (omega * t1).cos()) / (omega * dt);
         assert!((phase.mean(t0, t1) - exact).abs() < 1e-12);
         // an interval that is not a step, and a point
-        assert!(
-            (phase.mean(0.2, 0.2004) - ((omega * 0.2).cos() - (omega * 0.2004).cos()) / (omega * 4e-4)).abs()
-                < 1e-12
-        );
+        let exact = ((omega * 0.2).cos() - (omega * 0.2004).cos()) / (omega * 4e-4);
+        assert!((phase.mean(0.2, 0.2004) - exact).abs() < 1e-12);
         assert_eq!(phase.mean(0.3, 0.3), (omega * 0.3).sin());
     }
 }

@@ -86,8 +86,9 @@ pub(crate) struct RoadWheels {
     presence: [f64; MAX_WHEELS],
     /// m/s², gravity on a wheel (0 on a padding lane, which so stays at rest).
     gravity: [f64; MAX_WHEELS],
-    /// rad, each arm's angle in the static equilibrium, from which [`ARM_SWING_LIMIT`] counts.
-    swing_reference: [f64; MAX_WHEELS],
+    /// rad, each arm's angle in the run's static equilibrium, from which travel and
+    /// [`ARM_SWING_LIMIT`] count.
+    equilibrium_angle: [f64; MAX_WHEELS],
     /// Each wheel's precomputed footprint ground's cells ([`terrain::CellGrid`]); a wheel
     /// without one has an empty range (`last` 0), a padding lane a range that always holds it.
     grid_s0: [f64; MAX_WHEELS],
@@ -157,8 +158,9 @@ impl<V: Lanes> LaneSums<V> {
     }
 
     /// The lanes summed: the suspension's vertical force and its moments about x and y on the
-    /// hull, and the contact sums.
-    #[inline]
+    /// hull, and the contact sums. Inlined into the lane passes' caller, so that the sums run on the
+    /// same backend's instructions.
+    #[inline(always)]
     pub fn fold(&self) -> ([f64; 3], ContactSums<f64>) {
         let sums = |a, b, c, d| V::horizontal_sums(a, b, c, d).to_array();
         let c = &self.contacts;
@@ -169,7 +171,8 @@ impl<V: Lanes> LaneSums<V> {
             sums(c.traction_point[0], c.traction_point[1], c.traction_point[2], c.slope_load);
         let [sx, sy, sz, lx] =
             sums(c.slope_load_point[0], c.slope_load_point[1], c.slope_load_point[2], c.load_point[0]);
-        // two sums wanted, the other two lanes repeat inputs and are dropped
+        // two sums wanted: the other two slots take any lanes at hand (no token here for a zero)
+        // and are dropped
         let [ly, lz, _, _] = sums(c.load_point[1], c.load_point[2], c.normal, c.normal);
         let contacts = ContactSums {
             normal,
@@ -216,7 +219,7 @@ impl RoadWheels {
             inv_unsprung_mass: z,
             presence: z,
             gravity: z,
-            swing_reference: z,
+            equilibrium_angle: z,
             // padding lanes sit at cell 0 of a one-cell range (their s is the hull's, finite)
             grid_s0: z,
             grid_inv_ds: z,
@@ -254,9 +257,14 @@ impl RoadWheels {
         w
     }
 
-    /// Sets the arm angles from which [`ARM_SWING_LIMIT`] counts (the static equilibrium's).
-    pub fn set_swing_reference(&mut self, theta: &[f64; MAX_WHEELS]) {
-        self.swing_reference[..self.count].copy_from_slice(&theta[..self.count]);
+    /// Sets the arm angles of the run's static equilibrium.
+    pub fn set_equilibrium_angles(&mut self, theta: &[f64; MAX_WHEELS]) {
+        self.equilibrium_angle[..self.count].copy_from_slice(&theta[..self.count]);
+    }
+
+    /// rad, the arm angles of the run's static equilibrium (0 past the last wheel).
+    pub fn equilibrium_angles(&self) -> &[f64; MAX_WHEELS] {
+        &self.equilibrium_angle
     }
 
     /// Sets wheel `i`'s footprint ground: the model's ground `ground`, on grid `grid`.
@@ -340,7 +348,7 @@ impl RoadWheels {
                 th = V::from_array(token, t);
             }
             th.store(&mut arms.theta, at);
-            let swing = (th - ld(&self.swing_reference)).abs();
+            let swing = (th - ld(&self.equilibrium_angle)).abs();
             checks.within_swing_limit &= swing.lt(V::splat(token, ARM_SWING_LIMIT)).all();
             c.store(&mut arms.cos, at);
             sn.store(&mut arms.sin, at);
@@ -352,7 +360,7 @@ impl RoadWheels {
             y.store(&mut out.rw_y, at);
             let s_wheel = x * hull.ex + hull.s + y * hull.ey;
             s_wheel.store(&mut out.s_wheel, at);
-            let u = (s_wheel - ld(&self.grid_s0)) * ld(&self.grid_inv_ds);
+            let u = terrain::CellGrid::coordinate_of(s_wheel, ld(&self.grid_s0), ld(&self.grid_inv_ds));
             checks.on_grids &= u.ge(V::splat(token, 0.0)).and(u.lt(ld(&self.grid_last))).all();
             let (cell, fraction) = u.whole_and_fraction();
             out.cell[at..at + LANES].copy_from_slice(&cell);
@@ -400,7 +408,9 @@ impl RoadWheels {
         for g in 0..self.groups() {
             let at = g * LANES;
             let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
-            // a padding lane reads cell 0 of the first ground: harmless, its presence is 0
+            // a padding lane reads cell 0 of ground 0, which exists: `arm_pass` finds every wheel on
+            // its ground, so there is one, and puts a padding lane at cell coordinate 0; its
+            // presence of 0 keeps what it reads out of the forces
             let cell = |k: usize| grounds[self.ground_of[at + k]].cell(arm.cell[at + k] as usize);
             let [a, b, c, _] = V::transpose(token, [cell(0), cell(1), cell(2), cell(3)]);
             let (z, slope) = terrain::BridgedGround::mean_and_slope(

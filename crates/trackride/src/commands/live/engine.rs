@@ -327,7 +327,7 @@ pub fn run_loop<S: MotionSource, P: Platform>(
             report.overruns += 1;
             overruns_since_warning += 1;
             flags |= status::OVERRUN;
-            let due = last_warning.map_or(true, |at: Instant| at.elapsed() >= WARN_EVERY);
+            let due = last_warning.is_none_or(|at: Instant| at.elapsed() >= WARN_EVERY);
             if config.warn && due {
                 eprintln!(
                     "warning: live step at t = {sim_time:.3} s took {:.3} ms, over the {:.3} ms period \
