@@ -1,5 +1,6 @@
 //! The whole evaluation of a driver's seat record in one call: [`evaluate`].
 
+use numerics::per_axis::PerAxis;
 use serde::Serialize;
 
 use crate::absorbed_power::{absorbed_power, NRMM_LIMIT_W};
@@ -64,22 +65,11 @@ impl Evaluation {
 }
 
 /// Per-axis metrics keyed "x", "y", "z".
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Axes {
-    pub x: AxisMetrics,
-    pub y: AxisMetrics,
-    pub z: AxisMetrics,
-}
+pub type Axes = PerAxis<AxisMetrics>;
 
-impl Axes {
-    fn iter(&self) -> impl Iterator<Item = (&'static str, &AxisMetrics)> {
-        [("x", &self.x), ("y", &self.y), ("z", &self.z)].into_iter()
-    }
-
-    /// `sqrt(Σ (k a_w)²)`.
-    fn total_value(&self) -> f64 {
-        self.iter().map(|(_, m)| (m.axis_factor * m.weighted_rms).powi(2)).sum::<f64>().sqrt()
-    }
+/// `sqrt(Σ (k a_w)²)` over the three axes.
+fn total_value(axes: &Axes) -> f64 {
+    axes.named().into_iter().map(|(_, m)| (m.axis_factor * m.weighted_rms).powi(2)).sum::<f64>().sqrt()
 }
 
 /// 2002/44/EC classification of a daily exposure.
@@ -235,8 +225,8 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
         }
         _ => None,
     };
-    let rotational_sq = rotation.as_ref().map_or(0.0, |r| r.total_value().powi(2));
-    let vibration_total_value = (axes.total_value().powi(2) + rotational_sq).sqrt();
+    let rotational_sq = rotation.as_ref().map_or(0.0, |r| total_value(r).powi(2));
+    let vibration_total_value = (total_value(&axes).powi(2) + rotational_sq).sqrt();
 
     let duration_s = n as f64 / rate;
     let health = health(&axes, duration_s, evaluation);
@@ -278,8 +268,12 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
 }
 
 fn health(axes: &Axes, duration_s: f64, evaluation: &Evaluation) -> Health {
-    let scaled: Vec<(&'static str, f64, f64)> =
-        axes.iter().zip(HEALTH_FACTORS).map(|((name, m), k)| (name, k * m.weighted_rms, k * m.vdv)).collect();
+    let scaled: Vec<(&'static str, f64, f64)> = axes
+        .named()
+        .into_iter()
+        .zip(HEALTH_FACTORS)
+        .map(|((name, m), k)| (name, k * m.weighted_rms, k * m.vdv))
+        .collect();
     let (dominant_axis, weighted_rms, _) =
         scaled.iter().copied().fold(("x", -1.0, 0.0), |best, c| if c.1 > best.1 { c } else { best });
     let vdv = scaled.iter().fold(0.0_f64, |m, c| m.max(c.2));

@@ -217,13 +217,8 @@ fn dose_of_peaks(peaks: &[f64]) -> f64 {
     peaks.iter().map(|a| a.powi(6)).sum::<f64>().powf(1.0 / 6.0)
 }
 
-/// Per-axis values keyed "x", "y", "z".
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PerAxis<T> {
-    pub x: T,
-    pub y: T,
-    pub z: T,
-}
+/// Per-axis values keyed "x", "y", "z": the workspace's shared per-axis type.
+pub use numerics::per_axis::PerAxis;
 
 /// How S_ed compares with the standard's guidance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -27,7 +27,6 @@ pub struct PlatformCommand {
 pub struct Cueing {
     washout: Washout,
     limiter: MotionLimiter,
-    hexapod: Hexapod,
     counts: LimitCounts,
     tilt_limited: u64,
 }
@@ -43,8 +42,7 @@ impl Cueing {
         let washout = Washout::new(washout, dt)?;
         Ok(Self {
             washout,
-            limiter: MotionLimiter::new(limiter, platform.limits, dt),
-            hexapod: platform.hexapod,
+            limiter: MotionLimiter::new(limiter, platform.hexapod, platform.limits, dt),
             counts: LimitCounts::default(),
             tilt_limited: 0,
         })
@@ -58,14 +56,14 @@ impl Cueing {
         let position = self.limiter.state().0;
         let attitude = [position[3], position[4], position[5]];
         let out = self.washout.step(specific_force, angular_velocity, attitude);
-        let (pose, legs, limited) = self.limiter.step(out.pose, &self.hexapod);
+        let (pose, legs, limited) = self.limiter.step(out.pose);
         self.counts.add(limited);
         self.tilt_limited += out.tilt_limited as u64;
         PlatformCommand { pose, legs, limited, raw: out.pose }
     }
 
     pub fn hexapod(&self) -> &Hexapod {
-        &self.hexapod
+        self.limiter.hexapod()
     }
 
     pub fn limits(&self) -> &AxisLimits {

@@ -95,11 +95,17 @@ impl Default for LimiterParams {
     }
 }
 
-/// Stateful limiter (previous pose and velocity), sample by sample, no allocation.
+/// Stateful limiter (previous pose and velocity) for one platform, sample by sample, no
+/// allocation.
 #[derive(Debug, Clone, Copy)]
 pub struct MotionLimiter {
     params: LimiterParams,
+    hexapod: Hexapod,
     limits: AxisLimits,
+    /// The target is scaled into the stroke shrunk by `params.stroke_margin`.
+    target_margin: WorkspaceMargin,
+    /// The last-resort pull back into the true stroke.
+    override_margin: WorkspaceMargin,
     dt: f64,
     position: [f64; 6],
     velocity: [f64; 6],
@@ -226,19 +232,35 @@ fn largest_inside_scale(g0: f64, g1: f64, mut inside: impl FnMut(f64) -> f64) ->
     a
 }
 
+/// A workspace margin with the neutral pose's clearance under it, which depends only on the
+/// hexapod and the margin and so is computed once, when the limiter is built.
+#[derive(Debug, Clone, Copy)]
+struct WorkspaceMargin {
+    /// m, how far inside both ends of the leg stroke.
+    metres: f64,
+    /// [`Hexapod::clearance`] of [`Pose::NEUTRAL`] with this margin.
+    neutral_clearance: f64,
+}
+
+impl WorkspaceMargin {
+    fn new(hexapod: &Hexapod, metres: f64) -> Self {
+        Self { metres, neutral_clearance: hexapod.clearance(&Pose::NEUTRAL, metres) }
+    }
+}
+
 /// `pose` scaled towards neutral along its own direction until it is just inside the
 /// workspace with `margin` (unchanged when already inside; neutral when not even neutral is).
-fn scale_into_workspace(pose: Pose, hexapod: &Hexapod, margin: f64) -> Pose {
-    let g1 = hexapod.clearance(&pose, margin);
+fn scale_into_workspace(pose: Pose, hexapod: &Hexapod, margin: WorkspaceMargin) -> Pose {
+    let g1 = hexapod.clearance(&pose, margin.metres);
     if g1 >= 0.0 {
         return pose;
     }
-    let g0 = hexapod.clearance(&Pose::NEUTRAL, margin);
+    let g0 = margin.neutral_clearance;
     // NaN clearance = a non-finite pose, which no scale brings back.
     if g0.is_nan() || g0 < 0.0 || g1.is_nan() {
         return Pose::NEUTRAL;
     }
-    pose.scaled(largest_inside_scale(g0, g1, |s| hexapod.clearance(&pose.scaled(s), margin)))
+    pose.scaled(largest_inside_scale(g0, g1, |s| hexapod.clearance(&pose.scaled(s), margin.metres)))
 }
 
 impl MotionLimiter {
@@ -277,11 +299,11 @@ impl MotionLimiter {
         &self,
         position: [f64; 6],
         velocity: [f64; 6],
-        hexapod: &Hexapod,
         margin: f64,
         budget: &mut usize,
     ) -> bool {
         let lim = &self.limits;
+        let hexapod = &self.hexapod;
         let path = BrakingPath::new(position, velocity, lim, self.dt);
         let stop = path.at(path.samples);
         for i in 0..6 {
@@ -345,12 +367,29 @@ impl MotionLimiter {
         true
     }
 
-    pub fn new(params: LimiterParams, limits: AxisLimits, dt: f64) -> Self {
-        Self { params, limits, dt, position: [0.0; 6], velocity: [0.0; 6], previous_target: [0.0; 6] }
+    /// A limiter at rest at neutral for `hexapod` with the per-axis `limits`, run every `dt`
+    /// seconds.
+    pub fn new(params: LimiterParams, hexapod: Hexapod, limits: AxisLimits, dt: f64) -> Self {
+        Self {
+            params,
+            hexapod,
+            limits,
+            target_margin: WorkspaceMargin::new(&hexapod, params.stroke_margin),
+            override_margin: WorkspaceMargin::new(&hexapod, 0.0),
+            dt,
+            position: [0.0; 6],
+            velocity: [0.0; 6],
+            previous_target: [0.0; 6],
+        }
     }
 
     pub fn params(&self) -> &LimiterParams {
         &self.params
+    }
+
+    /// The platform it limits for.
+    pub fn hexapod(&self) -> &Hexapod {
+        &self.hexapod
     }
 
     pub fn limits(&self) -> &AxisLimits {
@@ -370,9 +409,10 @@ impl MotionLimiter {
 
     /// Limits the raw washout pose `raw` to a pose the platform can follow; also returns its
     /// six leg lengths (m), which the final workspace test computes anyway.
-    pub fn step(&mut self, raw: Pose, hexapod: &Hexapod) -> (Pose, [f64; 6], LimitFlags) {
+    pub fn step(&mut self, raw: Pose) -> (Pose, [f64; 6], LimitFlags) {
         let mut flags = LimitFlags::default();
         let lim = &self.limits;
+        let hexapod = &self.hexapod;
         let raw = raw.to_array();
         let mut target = [0.0; 6];
         for i in 0..6 {
@@ -381,9 +421,8 @@ impl MotionLimiter {
                 if raw[i] >= 0.0 { lim.excursion_max[i] } else { lim.excursion_min[i] } * self.params.knee;
             flags.excursion |= raw[i].abs() > edge.abs();
         }
-        let margin = self.params.stroke_margin;
         let target_pose = Pose::from_array(target);
-        let scaled = scale_into_workspace(target_pose, hexapod, margin);
+        let scaled = scale_into_workspace(target_pose, hexapod, self.target_margin);
         if scaled != target_pose {
             flags.stroke = true;
             target = scaled.to_array();
@@ -427,11 +466,14 @@ impl MotionLimiter {
         // rather than braking outright makes the platform slide along the stroke boundary
         // instead of alternating between full braking and the tracker's wish.
         let mut budget = PATH_EVALUATIONS_PER_STEP;
-        let margin = margin / 2.0;
-        if !self.braking_trajectory_is_safe(self.position, self.velocity, hexapod, margin, &mut budget) {
+        let margin = self.params.stroke_margin / 2.0;
+        if !self.braking_trajectory_is_safe(self.position, self.velocity, margin, &mut budget) {
             flags.stroke = true;
             let wished = self.velocity;
-            let (_, braked) = self.braking_step(position_before, velocity_before);
+            // Braking from the previous state: one end of the blend, and the state kept when no
+            // blend can be shown safe.
+            let braking = self.braking_step(position_before, velocity_before);
+            let braked = braking.1;
             let blend = |keep: f64| -> ([f64; 6], [f64; 6]) {
                 let v: [f64; 6] = std::array::from_fn(|i| braked[i] + keep * (wished[i] - braked[i]));
                 (std::array::from_fn(|i| position_before[i] + v[i] * dt), v)
@@ -440,24 +482,23 @@ impl MotionLimiter {
             for _ in 0..BLEND_STEPS {
                 let keep = 0.5 * (safe + unsafe_);
                 let (p, v) = blend(keep);
-                if self.braking_trajectory_is_safe(p, v, hexapod, margin, &mut budget) {
+                if self.braking_trajectory_is_safe(p, v, margin, &mut budget) {
                     safe = keep;
                 } else {
                     unsafe_ = keep;
                 }
             }
-            (self.position, self.velocity) =
-                if safe == 0.0 { self.braking_step(position_before, velocity_before) } else { blend(safe) };
+            (self.position, self.velocity) = if safe == 0.0 { braking } else { blend(safe) };
         }
         // Last resort, should the invariant ever be broken (it is not in the property tests):
         // pull the pose back into the stroke towards neutral, which may exceed the acceleration
         // limit, and count it.
         let output = Pose::from_array(self.position);
-        let (clearance, mut legs) = hexapod.clearance_and_legs(&output, 0.0);
+        let (clearance, mut legs) = hexapod.clearance_and_legs(&output, self.override_margin.metres);
         if clearance.is_nan() || clearance < 0.0 {
             flags.stroke_override = true;
             let previous: [f64; 6] = std::array::from_fn(|i| self.position[i] - self.velocity[i] * dt);
-            self.position = scale_into_workspace(output, hexapod, 0.0).to_array();
+            self.position = scale_into_workspace(output, hexapod, self.override_margin).to_array();
             for i in 0..6 {
                 self.velocity[i] = (self.position[i] - previous[i]) / dt;
             }
@@ -550,9 +591,10 @@ mod braking_path_tests {
         ) {
             for name in presets::PLATFORM_NAMES {
                 let platform = presets::platform(name).unwrap();
-                let limiter = MotionLimiter::new(LimiterParams::default(), platform.limits, 1.0 / rate);
+                let limiter =
+                    MotionLimiter::new(LimiterParams::default(), platform.hexapod, platform.limits, 1.0 / rate);
                 let (p, v) = state(&platform, u, w);
-                if limiter.braking_trajectory_is_safe(p, v, &platform.hexapod, 0.003, &mut { PATH_EVALUATIONS_PER_STEP }) {
+                if limiter.braking_trajectory_is_safe(p, v, 0.003, &mut { PATH_EVALUATIONS_PER_STEP }) {
                     prop_assert!(sample_by_sample(&limiter, p, v, &platform.hexapod, 0.003), "{name} {p:?} {v:?}");
                 }
             }
@@ -567,7 +609,7 @@ mod braking_path_tests {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
         let platform = presets::default_platform();
-        let limiter = MotionLimiter::new(LimiterParams::default(), platform.limits, 0.001);
+        let limiter = MotionLimiter::new(LimiterParams::default(), platform.hexapod, platform.limits, 0.001);
         let (mut safe, mut refused) = (0, 0);
         for _ in 0..4000 {
             let u = std::array::from_fn(|_| rng.random_range(-0.6..0.6));
@@ -575,9 +617,9 @@ mod braking_path_tests {
             let (p, v) = state(&platform, u, w);
             if sample_by_sample(&limiter, p, v, &platform.hexapod, 0.003) {
                 safe += 1;
-                refused += !limiter.braking_trajectory_is_safe(p, v, &platform.hexapod, 0.003, &mut {
-                    PATH_EVALUATIONS_PER_STEP
-                }) as usize;
+                refused += !limiter
+                    .braking_trajectory_is_safe(p, v, 0.003, &mut { PATH_EVALUATIONS_PER_STEP })
+                    as usize;
             }
         }
         assert!(safe > 1000, "{safe}");

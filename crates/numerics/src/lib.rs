@@ -3,6 +3,7 @@
 //! - [`lanes`]: four `f64` lanes computed together, portably or in SSE2 / AVX registers
 //!   (bit-identical to scalar code on every machine).
 //! - [`ode`]: fixed-step integrators for small, fixed-size state vectors (no allocation per step).
+//! - [`per_axis`]: `PerAxis<T>`, one value per body axis x, y, z, serialised keyed "x", "y", "z".
 //! - [`sos`]: second-order-section (biquad) digital filters designed from analog sections, run sample
 //!   by sample: `Cascade` (any length) and `FixedCascade` (inline, `Copy`, for real-time state).
 //! - [`spectrum`]: Welch power spectral density estimates.
@@ -14,6 +15,7 @@
 
 pub mod lanes;
 pub mod ode;
+pub mod per_axis;
 pub mod sos;
 pub mod spectrum;
 pub mod stats;

@@ -45,6 +45,12 @@ use std::f64::consts::PI;
 
 pub use nalgebra::Complex;
 
+/// `s² + 2ζωs + ω²`, highest power first: the one place every named second-order form gets its
+/// poles from, so forms that share ω and ζ share their denominator bit for bit.
+fn second_order_denominator(omega: f64, zeta: f64) -> [f64; 3] {
+    [1.0, 2.0 * zeta * omega, omega * omega]
+}
+
 /// Analog second-order section `H(s) = (n0 s² + n1 s + n2) / (d0 s² + d1 s + d2)`, `s` in rad/s.
 /// A first-order numerator or denominator has its leading coefficient zero.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,39 +63,43 @@ pub struct AnalogSection {
 
 impl AnalogSection {
     /// Low pass `ω0² / (s² + ω0 s / Q + ω0²)`, unit gain at DC. `f0_hz` in Hz.
+    ///
+    /// The same section as [`low_pass2`](Self::low_pass2) at `ω0 = 2π f0`, `ζ = 1 / (2Q)`, and
+    /// built by it, so the two parameterisations give the same coefficients to the bit.
     pub fn lowpass(f0_hz: f64, q: f64) -> Self {
-        let w = 2.0 * PI * f0_hz;
-        Self { num: [0.0, 0.0, w * w], den: [1.0, w / q, w * w] }
+        Self::low_pass2(2.0 * PI * f0_hz, 0.5 / q)
     }
 
     /// High pass `s² / (s² + ω0 s / Q + ω0²)`, unit gain at high frequency. `f0_hz` in Hz.
+    ///
+    /// [`high_pass2`](Self::high_pass2) at `ω0 = 2π f0`, `ζ = 1 / (2Q)`, like
+    /// [`lowpass`](Self::lowpass).
     pub fn highpass(f0_hz: f64, q: f64) -> Self {
-        let w = 2.0 * PI * f0_hz;
-        Self { num: [1.0, 0.0, 0.0], den: [1.0, w / q, w * w] }
+        Self::high_pass2(2.0 * PI * f0_hz, 0.5 / q)
     }
 
     /// Low pass `ω² / (s² + 2ζωs + ω²)`, unit gain at DC. `omega` in rad/s, `zeta` the damping
     /// ratio (= 1 / (2Q)).
     pub fn low_pass2(omega: f64, zeta: f64) -> Self {
-        Self { num: [0.0, 0.0, omega * omega], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+        Self { num: [0.0, 0.0, omega * omega], den: second_order_denominator(omega, zeta) }
     }
 
     /// High pass `s² / (s² + 2ζωs + ω²)`. `omega` in rad/s.
     pub fn high_pass2(omega: f64, zeta: f64) -> Self {
-        Self { num: [1.0, 0.0, 0.0], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+        Self { num: [1.0, 0.0, 0.0], den: second_order_denominator(omega, zeta) }
     }
 
     /// `s / (s² + 2ζωs + ω²)`: a band pass with gain `1 / (2ζω)` at ω, or equally a second-order
     /// high pass followed by an integrator (how a washout turns angular rate into angle). `omega`
     /// in rad/s.
     pub fn band_pass2(omega: f64, zeta: f64) -> Self {
-        Self { num: [0.0, 1.0, 0.0], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+        Self { num: [0.0, 1.0, 0.0], den: second_order_denominator(omega, zeta) }
     }
 
     /// `1 / (s² + 2ζωs + ω²)`: a second-order high pass followed by two integrators (how a washout
     /// turns acceleration into position without an open integrator). `omega` in rad/s.
     pub fn double_integrated_high_pass2(omega: f64, zeta: f64) -> Self {
-        Self { num: [0.0, 0.0, 1.0], den: [1.0, 2.0 * zeta * omega, omega * omega] }
+        Self { num: [0.0, 0.0, 1.0], den: second_order_denominator(omega, zeta) }
     }
 
     /// First-order high pass `s / (s + ω)`. `omega` in rad/s.
@@ -594,6 +604,30 @@ mod tests {
         assert!(
             (AnalogSection::lead_lag(ta, t1, t2).natural_frequency() - 1.0 / (t1 * t2).sqrt()).abs() < 1e-15
         );
+    }
+
+    #[test]
+    fn hz_q_and_rad_zeta_forms_give_the_same_coefficients_bit_for_bit() {
+        // 75 Hz with the 4th-order Butterworth Qs is a case where ω/Q and 2·(1/(2Q))·ω round
+        // differently, the risk of having had two formulas for one section.
+        let butterworth_qs = [1.0 / (2.0 * (PI / 8.0).cos()), 1.0 / (2.0 * (3.0 * PI / 8.0).cos())];
+        for f0 in [0.08, 0.4, 5.0, 30.0, 75.0, 100.0, 160.0] {
+            for q in [FRAC_1_SQRT_2, 0.63, 0.91, butterworth_qs[0], butterworth_qs[1]] {
+                let (w, zeta) = (2.0 * PI * f0, 1.0 / (2.0 * q));
+                let low = AnalogSection::lowpass(f0, q);
+                let high = AnalogSection::highpass(f0, q);
+                assert_eq!(low, AnalogSection::low_pass2(w, zeta), "low pass at {f0} Hz, Q {q}");
+                assert_eq!(high, AnalogSection::high_pass2(w, zeta), "high pass at {f0} Hz, Q {q}");
+                // Against the textbook form ω0² / (s² + ω0 s / Q + ω0²), to rounding.
+                let textbook = [1.0, w / q, w * w];
+                for (got, want) in low.den.iter().zip(textbook) {
+                    assert!((got - want).abs() <= 2.0 * f64::EPSILON * want.abs(), "{got} vs {want}");
+                }
+                assert_eq!(low.num, [0.0, 0.0, w * w]);
+                assert_eq!(high.num, [1.0, 0.0, 0.0]);
+                assert_eq!(high.den, low.den);
+            }
+        }
     }
 
     #[test]

@@ -8,26 +8,9 @@ use crate::error::{finite, non_negative, positive, ModelError};
 /// How far cos²α + cos²β + cos²γ may stray from 1 for the angles to be accepted.
 pub const ANGLE_TOLERANCE: f64 = 1e-6;
 
-/// Axis names in order, as used in summaries and error messages.
-pub const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
-
-/// Three values, one per axis (x forward, y left, z up).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PerAxis<T> {
-    pub x: T,
-    pub y: T,
-    pub z: T,
-}
-
-impl<T> PerAxis<T> {
-    pub fn from_array([x, y, z]: [T; 3]) -> Self {
-        Self { x, y, z }
-    }
-
-    pub fn map<U>(self, mut f: impl FnMut(T) -> U) -> PerAxis<U> {
-        PerAxis { x: f(self.x), y: f(self.y), z: f(self.z) }
-    }
-}
+/// Three values, one per axis (x forward, y left, z up), and the axis names in order as used in
+/// summaries and error messages: the workspace's shared per-axis type.
+pub use numerics::per_axis::{PerAxis, AXIS_NAMES};
 
 /// The paper's force Q forming the angles α, π − β, π − γ with the axes (radians): its components
 /// are (Q cos α, −Q cos β, −Q cos γ), N. The angles must be direction angles: the squares of their
