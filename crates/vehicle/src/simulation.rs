@@ -54,7 +54,7 @@ pub const HEADING_GAIN: f64 = 4.0;
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
-    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 2250× real time on the
+    /// Semi-implicit Euler: one force evaluation per step (the default; ≈ 2200× real time on the
     /// default scenario, docs/vehicle-model.md "Performance").
     #[default]
     SemiImplicitEuler,
