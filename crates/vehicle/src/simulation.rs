@@ -213,14 +213,7 @@ impl Default for Rates {
             ground_total: Vector3::zeros(),
             traction: 0.0,
             arms_within_swing_limit: true,
-            wheel_pass: ArmPass {
-                rw_x: [0.0; MAX_WHEELS],
-                rw_y: [0.0; MAX_WHEELS],
-                s_wheel: [0.0; MAX_WHEELS],
-                on_wheel: [0.0; MAX_WHEELS],
-                cell: [0; MAX_WHEELS],
-                cell_fraction: [0.0; MAX_WHEELS],
-            },
+            wheel_pass: ArmPass::default(),
             ground_z: [0.0; MAX_WHEELS],
             ground_slope: [0.0; MAX_WHEELS],
         }

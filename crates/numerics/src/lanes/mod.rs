@@ -38,6 +38,24 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
+/// `+=` and `-=` of a backend from its `+` and `-`: the same operations, written once.
+macro_rules! assign_ops_from_binary {
+    ($lanes:ty) => {
+        impl std::ops::AddAssign for $lanes {
+            #[inline(always)]
+            fn add_assign(&mut self, rhs: $lanes) {
+                *self = *self + rhs;
+            }
+        }
+        impl std::ops::SubAssign for $lanes {
+            #[inline(always)]
+            fn sub_assign(&mut self, rhs: $lanes) {
+                *self = *self - rhs;
+            }
+        }
+    };
+}
+
 mod portable;
 #[cfg(target_arch = "x86_64")]
 mod x86;

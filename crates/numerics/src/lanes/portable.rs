@@ -1,6 +1,6 @@
 //! The portable backend: a plain `[f64; 4]` worked lane by lane.
 
-use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::{Lane, LaneMask, Lanes, LANES};
 
@@ -186,16 +186,4 @@ impl Neg for F64x4 {
     }
 }
 
-impl AddAssign for F64x4 {
-    #[inline(always)]
-    fn add_assign(&mut self, rhs: F64x4) {
-        *self = *self + rhs;
-    }
-}
-
-impl SubAssign for F64x4 {
-    #[inline(always)]
-    fn sub_assign(&mut self, rhs: F64x4) {
-        *self = *self - rhs;
-    }
-}
+assign_ops_from_binary!(F64x4);

@@ -6,7 +6,7 @@
 //! `self` on a tie or a NaN, comparisons are the ordered ones (false with a NaN).
 
 use std::arch::x86_64::*;
-use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::{Lane, LaneMask, Lanes, LANES};
 
@@ -256,19 +256,7 @@ impl Neg for Sse2x2 {
     }
 }
 
-impl AddAssign for Sse2x2 {
-    #[inline(always)]
-    fn add_assign(&mut self, rhs: Sse2x2) {
-        *self = *self + rhs;
-    }
-}
-
-impl SubAssign for Sse2x2 {
-    #[inline(always)]
-    fn sub_assign(&mut self, rhs: Sse2x2) {
-        *self = *self - rhs;
-    }
-}
+assign_ops_from_binary!(Sse2x2);
 
 // ---- AVX ----
 //
@@ -457,16 +445,4 @@ impl Neg for Avx4 {
     }
 }
 
-impl AddAssign for Avx4 {
-    #[inline(always)]
-    fn add_assign(&mut self, rhs: Avx4) {
-        *self = *self + rhs;
-    }
-}
-
-impl SubAssign for Avx4 {
-    #[inline(always)]
-    fn sub_assign(&mut self, rhs: Avx4) {
-        *self = *self - rhs;
-    }
-}
+assign_ops_from_binary!(Avx4);

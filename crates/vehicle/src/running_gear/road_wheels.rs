@@ -10,9 +10,9 @@
 //! `lanes_match_the_scalar_laws` and `contact_lanes_match_the_scalar_pad_law_and_sums` tests
 //! hold the two together).
 //!
-//! Lanes past the last wheel carry zero arm length, stiffness, radius, inverse mass and gravity, so
-//! they compute finite values and stay at rest, and a presence of 0 keeps their pad force out of
-//! the sums whatever ground they are given.
+//! Lanes past the last wheel carry zero arm length, stiffness, radius and inverse mass, so they
+//! compute finite values, and a presence of 0 keeps their pad force out of the sums and gravity
+//! off them (they stay at rest) whatever ground they are given.
 
 use nalgebra::Matrix3;
 use numerics::lanes::{LaneMask, Lanes, LANES};
@@ -81,11 +81,9 @@ pub(crate) struct RoadWheels {
     blow_off_ratio: [f64; MAX_WHEELS],
     wheel_radius: [f64; MAX_WHEELS],
     inv_unsprung_mass: [f64; MAX_WHEELS],
-    /// 1 for a wheel, 0 for a padding lane: keeps padding out of the sums whatever ground it
-    /// is given.
+    /// 1 for a wheel, 0 for a padding lane: keeps padding out of the sums, and gravity off it,
+    /// whatever ground it is given.
     presence: [f64; MAX_WHEELS],
-    /// m/s², gravity on a wheel (0 on a padding lane, which so stays at rest).
-    gravity: [f64; MAX_WHEELS],
     /// rad, each arm's angle in the run's static equilibrium, from which travel and
     /// [`ARM_SWING_LIMIT`] count.
     equilibrium_angle: [f64; MAX_WHEELS],
@@ -121,7 +119,7 @@ pub(crate) struct HullPose {
 }
 
 /// The arm pass's results per wheel.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct ArmPass {
     /// m, wheel centre relative to the COM, world x and y.
     pub rw_x: [f64; MAX_WHEELS],
@@ -218,7 +216,6 @@ impl RoadWheels {
             wheel_radius: z,
             inv_unsprung_mass: z,
             presence: z,
-            gravity: z,
             equilibrium_angle: z,
             // padding lanes sit at cell 0 of a one-cell range (their s is the hull's, finite)
             grid_s0: z,
@@ -251,7 +248,6 @@ impl RoadWheels {
             w.wheel_radius[i] = s.wheel_radius;
             w.inv_unsprung_mass[i] = 1.0 / s.unsprung_mass;
             w.presence[i] = 1.0;
-            w.gravity[i] = GRAVITY;
             w.grid_last[i] = 0.0;
         }
         w
@@ -454,8 +450,11 @@ impl RoadWheels {
             let penetration = radius - (wz - ld(ground_z));
             let rate = sigma * hull.v_fwd - ld(wheel_vz);
             let pushing = (penetration * pad.pad_stiffness + rate * pad.pad_damping).max(zero);
-            let fc = penetration.le(zero).select(zero, pushing) * ld(&self.presence);
-            ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - ld(&self.gravity)).store(wheel_az, at);
+            let presence = ld(&self.presence);
+            let fc = penetration.le(zero).select(zero, pushing) * presence;
+            // gravity only where there is a wheel, so a padding lane stays at rest
+            let gravity = presence * GRAVITY;
+            ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - gravity).store(wheel_az, at);
             fc.store(ground_force, at);
             // at the contact point relative to the COM; a wheel in the air adds exact zeros
             sums.contacts.add(fc, sigma, [x, y, wz - hull.z - radius]);
@@ -536,14 +535,7 @@ mod tests {
         let mut wheel_vz = [0.0; MAX_WHEELS];
         let mut ground_z = [0.0; MAX_WHEELS];
         let mut ground_slope = [0.0; MAX_WHEELS];
-        let mut arm = ArmPass {
-            rw_x: [0.0; MAX_WHEELS],
-            rw_y: [0.0; MAX_WHEELS],
-            s_wheel: [0.0; MAX_WHEELS],
-            on_wheel: [0.0; MAX_WHEELS],
-            cell: [0; MAX_WHEELS],
-            cell_fraction: [0.0; MAX_WHEELS],
-        };
+        let mut arm = ArmPass::default();
         // pressing, lifted off, pressing but pulling back fast enough to let go, on slopes
         for (i, (gap, vz, slope)) in [
             (-0.01, 0.0, 0.1),

@@ -450,6 +450,32 @@ mod tests {
         }
     }
 
+    /// The loop with `--control-in` (no duration) on a [`Wild`] source of `amplitude` and `omega`,
+    /// while a driver thread plays `script` on the control socket and then asks to stop: the
+    /// source, the report, and the packets sent (checked safe and parked).
+    fn drive_live(
+        amplitude: f64,
+        omega: f64,
+        script: impl FnOnce(&UdpSocket) + Send + 'static,
+    ) -> (Wild, Report, Vec<PlatformPacket>) {
+        let (receiver, mut io, sender) = setup(true);
+        let sender = sender.unwrap();
+        let stop = Arc::clone(&io.stop);
+        let driver = std::thread::spawn(move || {
+            script(&sender);
+            stop.store(true, Ordering::Relaxed);
+        });
+        let mut source = Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude, omega };
+        let mut cfg = config(100.0);
+        cfg.duration = None;
+        let report = run_loop(&mut source, &BallPlatform, &cfg, &mut io);
+        driver.join().unwrap();
+        let packets = receive_all(&receiver);
+        check_safe(&packets);
+        check_parked(&packets);
+        (source, report, packets)
+    }
+
     fn check_safe(packets: &[PlatformPacket]) {
         for (k, p) in packets.iter().enumerate() {
             assert_eq!(p.sequence as usize, k, "sequence gap");
@@ -533,28 +559,15 @@ mod tests {
     /// trips `--watchdog-ms` after the start, and the first packet hands over the controls.
     #[test]
     fn with_control_in_the_vehicle_is_braked_from_the_start_until_the_first_packet() {
-        let (receiver, mut io, sender) = setup(true);
-        let sender = sender.unwrap();
-        let stop = Arc::clone(&io.stop);
-        let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.0, fire: false };
-        let driver = std::thread::spawn(move || {
+        let (source, report, packets) = drive_live(0.01, 3.0, |sender| {
             // The driver's controller connects 0.6 s after the start, drives 0.3 s, then stop.
+            let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.0, fire: false };
             std::thread::sleep(Duration::from_millis(600));
             for k in 1..=30u32 {
                 sender.send(&control::encode(k, &drive)).unwrap();
                 std::thread::sleep(Duration::from_millis(10));
             }
-            stop.store(true, Ordering::Relaxed);
         });
-        let mut source =
-            Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude: 0.01, omega: 3.0 };
-        let mut cfg = config(100.0);
-        cfg.duration = None;
-        let report = run_loop(&mut source, &BallPlatform, &cfg, &mut io);
-        driver.join().unwrap();
-        let packets = receive_all(&receiver);
-        check_safe(&packets);
-        check_parked(&packets);
 
         assert!(!source.drives.contains(&Drive::Scenario), "the scenario drove with --control-in");
         let handed_over = source
@@ -586,10 +599,7 @@ mod tests {
 
     #[test]
     fn stop_request_parks_and_watchdog_brakes_without_controls() {
-        let (receiver, mut io, sender) = setup(true);
-        let sender = sender.unwrap();
-        let stop = Arc::clone(&io.stop);
-        let driver = std::thread::spawn(move || {
+        let (source, report, packets) = drive_live(1.0, 9.0, |sender| {
             // Drive for 0.3 s with garbage mixed in, go silent for 1.6 s (watchdog), then stop.
             let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.1, fire: false };
             for k in 1..=30u32 {
@@ -598,17 +608,7 @@ mod tests {
                 std::thread::sleep(Duration::from_millis(10));
             }
             std::thread::sleep(Duration::from_millis(1600));
-            stop.store(true, Ordering::Relaxed);
         });
-        let mut source =
-            Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude: 1.0, omega: 9.0 };
-        let mut cfg = config(100.0);
-        cfg.duration = None;
-        let report = run_loop(&mut source, &BallPlatform, &cfg, &mut io);
-        driver.join().unwrap();
-        let packets = receive_all(&receiver);
-        check_safe(&packets);
-        check_parked(&packets);
         assert_eq!(report.stop_reason, StopReason::Signal);
         assert_eq!(report.watchdog_trips, 1);
         let counts = report.control.unwrap();
