@@ -10,9 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use trackride::commands::run::model;
-use trackride::commands::run::scenario::Loaded;
-use trackride::commands::run::Ride;
+use scenario::{Loaded, SampleSink, Session};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -37,28 +35,30 @@ fn thread_cpu_ns() -> Option<f64> {
     text.split_whitespace().next()?.parse().ok()
 }
 
-/// The run loop without the files: steps, and a row every `decimation` steps.
-fn drive(ride: &mut dyn Ride, steps: u64, decimation: u64, row: &mut [f64]) {
-    for step in 1..=steps {
-        ride.step().expect("the default scenario runs");
-        if step % decimation == 0 {
-            ride.fill_row(row);
-            std::hint::black_box(&row);
-        }
+/// A sink that looks at every row and keeps nothing: the run's stepping without its files.
+struct Discard;
+
+impl SampleSink for Discard {
+    fn push_row(&mut self, row: &[f64]) -> Result<(), String> {
+        std::hint::black_box(row);
+        Ok(())
     }
+}
+
+/// The session's stepping loop, rows at the scenario's rate handed to [`Discard`].
+fn drive(session: &mut Session) {
+    session.run(&mut [&mut Discard], &mut |_| {}).expect("the default scenario runs");
 }
 
 fn bench(c: &mut Criterion) {
     let loaded = Loaded::builtin().expect("built-in scenario");
     let timing = loaded.scenario.timing();
-    let columns = |ride: &dyn Ride| trackride::commands::run::outputs::columns(&ride.wheel_labels()).len();
 
     // the default scenario once, timed on the thread's CPU clock
-    let mut ride = model::build(&loaded).expect("built-in scenario builds");
-    let mut row = vec![0.0; columns(ride.as_ref())];
+    let mut session = Session::new(loaded.clone()).expect("built-in scenario builds");
     let cpu_start = thread_cpu_ns();
     let start = Instant::now();
-    drive(ride.as_mut(), timing.steps, timing.decimation, &mut row);
+    drive(&mut session);
     let wall = start.elapsed().as_secs_f64();
     let simulated = timing.steps as f64 * loaded.scenario.dt;
     let cpu = match (cpu_start, thread_cpu_ns()) {
@@ -76,11 +76,10 @@ fn bench(c: &mut Criterion) {
     // flat memory: the same scenario stretched to an hour allocates nothing while stepping
     let mut hour = loaded.clone();
     hour.scenario.duration = 3600.0;
-    let hour_timing = hour.scenario.timing();
-    let mut ride = model::build(&hour).expect("one-hour scenario builds");
+    let mut session = Session::new(hour).expect("one-hour scenario builds");
     let cpu_start = thread_cpu_ns();
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    drive(ride.as_mut(), hour_timing.steps, hour_timing.decimation, &mut row);
+    drive(&mut session);
     let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
     if let (Some(a), Some(b)) = (cpu_start, thread_cpu_ns()) {
         println!(
@@ -94,10 +93,10 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("run_60s_1ms", |b| {
         b.iter_batched(
-            || model::build(&loaded).expect("built-in scenario builds"),
-            |mut ride| {
-                drive(ride.as_mut(), timing.steps, timing.decimation, &mut row);
-                ride
+            || Session::new(loaded.clone()).expect("built-in scenario builds"),
+            |mut session| {
+                drive(&mut session);
+                session
             },
             BatchSize::LargeInput,
         )

@@ -4,11 +4,11 @@
 //! Target: < 100 µs, i.e. at least 10× headroom at 1 kHz.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use scenario::Loaded;
 use trackride::commands::live::engine::{Drive, MotionSource, Platform};
 use trackride::commands::live::protocol::{PlatformPacket, PACKET_LEN};
 use trackride::commands::live::safety::{self, Effort, Limiter};
 use trackride::commands::live::source::{PresetPlatform, VehicleCue};
-use trackride::commands::run::scenario::Loaded;
 
 fn bench(c: &mut Criterion) {
     let loaded = Loaded::builtin().expect("built-in scenario");

@@ -9,12 +9,7 @@ use crate::error::usage;
 
 /// The vehicle preset a flag (or scenario key) names, with the list of presets when unknown.
 pub fn vehicle_preset(flag: &str, name: &str) -> Result<vehicle::VehicleParams> {
-    vehicle::presets::by_name(name).ok_or_else(|| {
-        usage(format!(
-            "{flag}: unknown vehicle preset '{name}'; presets: {}",
-            vehicle::presets::NAMES.join(", ")
-        ))
-    })
+    Ok(scenario::model::vehicle_preset(flag, name)?)
 }
 
 /// A finite number.

@@ -128,7 +128,7 @@ fn evaluate_from_table(table: &Table) -> Result<Option<Value>> {
         _ => None,
     };
     let evaluation = human_load::Evaluation::default();
-    crate::commands::run::outputs::seat_comfort(rate, &[ax, ay, az], angular.as_ref(), &evaluation, &[])
+    scenario::summary::seat_comfort(rate, &[ax, ay, az], angular.as_ref(), &evaluation, &[])
         .map_err(|e| anyhow!("{NAME}: {e}"))
 }
 

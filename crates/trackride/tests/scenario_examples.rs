@@ -33,5 +33,5 @@ fn every_example_checks() {
 #[test]
 fn default_example_is_the_builtin_scenario() {
     let file = std::fs::read_to_string(examples_dir().join("default.toml")).unwrap();
-    assert_eq!(file, trackride::commands::run::scenario::DEFAULT_SCENARIO);
+    assert_eq!(file, scenario::schema::DEFAULT_SCENARIO);
 }

@@ -106,7 +106,7 @@ pub fn load_washout(path: Option<&Path>) -> Result<WashoutParams> {
     let text =
         std::fs::read_to_string(path).map_err(|e| usage(format!("--washout: cannot read '{name}': {e}")))?;
     let file: WashoutFile = toml::from_str(&text)
-        .map_err(|e| usage(super::run::scenario::describe_toml_error(&name.to_string(), &text, &e)))?;
+        .map_err(|e| usage(scenario::schema::describe_toml_error(&name.to_string(), &text, &e)))?;
     file.to_params().map_err(|e| usage(format!("{name}: {e}")))
 }
 

@@ -6,7 +6,7 @@
 //! 30 Hz low pass ≤ N g (default 2.5 g, for obstacles).
 //!
 //! Every evaluation is a full run of the ride model, built from a scenario exactly as `trackride run`
-//! builds it (`run::model::build`). Absorbed power is not monotonic in speed (a suspension mode is
+//! builds it (`scenario::Session`). Absorbed power is not monotonic in speed (a suspension mode is
 //! crossed on the way up), so the search is [`numerics::threshold::lowest_failure`]: the criterion
 //! on a `--grid` of speeds from `--min-speed` to `--max-speed`, then bisection of the first failing
 //! grid interval down to `--tolerance`. On random roads the criterion at a speed is the mean over
@@ -24,11 +24,11 @@ use numerics::threshold::{lowest_failure, Range, Threshold};
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::run::outputs::SEAT_START;
-use super::run::scenario::{Loaded, MotionSpec, ObstacleSpec, Scenario, TerrainSpec, VehicleSpec};
 use crate::args;
 use crate::error::usage;
 use crate::plot::{render_svg, Chart, Series};
+use scenario::schema::{MotionSpec, ObstacleSpec, TerrainSpec, VehicleSpec};
+use scenario::{Loaded, SampleSink, Scenario, Session};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -243,54 +243,64 @@ fn scenario(search: &Search, course: Course, speed_kmh: f64, seed: u64) -> Scena
 pub fn run_value(search: &Search, course: Course, speed_kmh: f64, seed: u64) -> Result<f64> {
     let sc = scenario(search, course, speed_kmh, seed);
     sc.validate().map_err(|e| usage(format!("ride-limit: {e}")))?;
-    let steps = sc.timing().steps;
     let loaded = Loaded { scenario: sc, name: "ride-limit".into(), base_dir: PathBuf::from(".") };
-    let mut ride = super::run::model::build(&loaded)?;
-    let columns = super::run::outputs::columns(&ride.wheel_labels());
-    let mut row = vec![0.0; columns.len()];
+    let mut session = Session::new(loaded)?;
+    let az_column = session
+        .columns()
+        .iter()
+        .position(|c| c == "driver_az")
+        .expect("every run has the seat's vertical specific force");
     let skip_distance = match course {
         Course::Rough { .. } => LEAD_IN,
         Course::HalfRound { .. } => 0.0,
     };
-    let skip_steps = (skip_distance / (speed_kmh / 3.6) / search.dt).round() as u64;
-    let mut az = Vec::with_capacity((steps - skip_steps.min(steps)) as usize + 1);
-    ride.fill_row(&mut row);
-    let mut reference = row[SEAT_START + 2];
-    for step in 1..=steps {
-        let stepped = ride.step();
-        if stepped.is_err() && ride.overturned() {
+    let steps = session.timing().steps;
+    let skip_rows = (skip_distance / (speed_kmh / 3.6) / search.dt).round() as u64;
+    let mut seat = SeatVertical {
+        column: az_column,
+        skip_rows,
+        rows: 0,
+        reference: 0.0,
+        az: Vec::with_capacity((steps - skip_rows.min(steps)) as usize + 1),
+    };
+    if let Err(e) = session.run(&mut [&mut seat], &mut |_| {}) {
+        if session.ride().overturned() {
             // thrown over by the ground at this speed: above the ride limit whatever the criterion
             return Ok(f64::INFINITY);
         }
-        stepped.map_err(|e| {
-            anyhow!(
-                "{} at {speed_kmh} km/h (seed {seed}): run failed at t = {:.4} s: {e}; try a smaller --dt",
-                describe_course(course),
-                ride.time()
-            )
-        })?;
-        ride.fill_row(&mut row);
-        let a = row[SEAT_START + 2];
-        if !a.is_finite() {
-            return Err(anyhow!(
-                "{} at {speed_kmh} km/h (seed {seed}): seat acceleration is {a} at t = {:.4} s; try a smaller --dt",
-                describe_course(course),
-                ride.time()
-            ));
-        }
-        if step == skip_steps {
-            reference = a;
-        }
-        if step > skip_steps {
-            az.push(a);
-        }
+        return Err(anyhow!("{} at {speed_kmh} km/h (seed {seed}): {e}", describe_course(course)));
     }
     // The seat reads +g at rest: the filters start from zero, so remove the value the evaluated part
     // starts from (gravity in static equilibrium) rather than let it ring as a step.
-    for a in &mut az {
+    let reference = seat.reference;
+    for a in &mut seat.az {
         *a -= reference;
     }
-    Ok(search.criterion.value(&az, 1.0 / search.dt))
+    Ok(search.criterion.value(&seat.az, 1.0 / search.dt))
+}
+
+/// The seat's vertical specific force of a run with a row every step: the rows after the lead-in,
+/// and the value at its end.
+struct SeatVertical {
+    column: usize,
+    skip_rows: u64,
+    rows: u64,
+    reference: f64,
+    az: Vec<f64>,
+}
+
+impl SampleSink for SeatVertical {
+    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+        let a = row[self.column];
+        if self.rows == self.skip_rows {
+            self.reference = a;
+        }
+        if self.rows > self.skip_rows {
+            self.az.push(a);
+        }
+        self.rows += 1;
+        Ok(())
+    }
 }
 
 fn describe_course(course: Course) -> String {

@@ -8,8 +8,6 @@ use std::path::Path;
 use anyhow::Result;
 use vehicle::VehicleParams;
 
-use crate::error::usage;
-
 #[derive(Debug, clap::Subcommand)]
 pub enum VehicleCommand {
     /// Print a preset as a vehicle file (loading it gives the preset bit for bit).
@@ -35,7 +33,5 @@ pub fn run(command: VehicleCommand) -> Result<()> {
 /// Reads and checks a vehicle file; every problem is a usage error (exit 2) of one line naming
 /// the file, the line and the key.
 pub fn read_file(path: &Path) -> Result<VehicleParams> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| usage(format!("{name}: cannot read: {e}")))?;
-    vehicle::vehicle_file::from_toml(&name, &text).map_err(|e| usage(e.to_string()))
+    Ok(scenario::model::read_vehicle_file(path)?)
 }

@@ -216,7 +216,7 @@ impl Meta {
     /// The metadata of a run over `profile` with `params`, whose hull covered path distances
     /// `s_range` (m).
     pub fn of_run(
-        loaded: &crate::commands::run::scenario::Loaded,
+        loaded: &scenario::Loaded,
         params: &VehicleParams,
         profile: &terrain::Profile,
         s_range: (f64, f64),
@@ -286,6 +286,13 @@ const FRAME_COLUMNS: [&str; 9] =
 /// How many rows one frame stands for at `output_rate` (Hz).
 pub fn frame_stride(output_rate: f64) -> usize {
     (output_rate / MAX_FRAME_RATE).ceil().max(1.0) as usize
+}
+
+impl scenario::SampleSink for Frames {
+    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+        Frames::push_row(self, row);
+        Ok(())
+    }
 }
 
 impl Frames {
@@ -603,11 +610,11 @@ fn platform_from_dir(dir: &Path, stride: usize) -> Result<Option<PlatformFrames>
 /// and, when it was cued, the cueing's poses and legs.
 pub fn write_run_view(
     dir: &Path,
-    loaded: &crate::commands::run::scenario::Loaded,
+    loaded: &scenario::Loaded,
     frames: &Frames,
     cued: Option<&crate::commands::cue::CueSummary>,
 ) -> Result<()> {
-    use crate::commands::run::{course, model};
+    use scenario::{course, model};
     let params = model::vehicle_params(loaded)?;
     // the same course the run drove: built from the same keys and seed
     let profile = course::build(loaded, params.track.gauge)?;

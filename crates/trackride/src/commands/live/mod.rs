@@ -21,12 +21,12 @@ use std::sync::Arc;
 use anyhow::{anyhow, Result};
 
 use crate::args;
-use crate::commands::run::scenario::Loaded;
 use crate::error::usage;
 use control::ControlReceiver;
 use engine::{Io, LoopConfig, Report, StopReason};
 use protocol::Format;
 use safety::Effort;
+use scenario::Loaded;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

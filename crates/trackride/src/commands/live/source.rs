@@ -12,9 +12,9 @@ use vehicle::{DriverInput, Simulation};
 use super::control::Controls;
 use super::engine::{Drive, MotionSource, Platform};
 use super::safety::{AxisLimits, Limits};
-use crate::commands::run::model;
-use crate::commands::run::scenario::Loaded;
 use crate::error::usage;
+use scenario::model;
+use scenario::Loaded;
 
 /// A motion-crate platform preset: its limits and kinematics.
 pub struct PresetPlatform {

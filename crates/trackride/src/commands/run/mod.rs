@@ -6,20 +6,18 @@
 //! bad input leaves no output. The rows are written as the simulation goes; a run that fails
 //! numerically reports the time and leaves no timeseries.csv behind.
 
-pub mod course;
-pub mod model;
 pub mod outputs;
-pub mod scenario;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use anyhow::{anyhow, Context, Result};
-use serde_json::{json, Map, Value};
+use anyhow::{Context, Result};
+use scenario::columns::SEAT_CHANNELS;
+use scenario::{Loaded, SampleSink, Session};
+use serde_json::Value;
 
 use crate::error::usage;
-use outputs::{Recorder, TimeseriesWriter};
-use scenario::{Loaded, Timing};
+use outputs::{PlotRecorder, TimeseriesWriter};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -41,25 +39,6 @@ pub struct Args {
     pub platform: Option<String>,
 }
 
-/// A simulation as the run loop sees it; [`model::VehicleRide`] drives the vehicle crate.
-pub trait Ride {
-    /// Wheel labels in row order (`L1` .. `Rn`, see [`outputs::wheel_label`]).
-    fn wheel_labels(&self) -> Vec<String>;
-    /// Advances one step; the error text says what went wrong (the caller adds the time).
-    fn step(&mut self) -> std::result::Result<(), String>;
-    /// Whether the vehicle is overturning (tilted past its static stability angle), as a failed
-    /// step reports it.
-    fn overturned(&self) -> bool {
-        false
-    }
-    /// s, simulated time.
-    fn time(&self) -> f64;
-    /// Fills a row in the column order of [`outputs::columns`].
-    fn fill_row(&self, row: &mut [f64]);
-    /// The vehicle's parameters for summary.json.
-    fn vehicle_json(&self) -> Value;
-}
-
 pub fn run(args: Args) -> Result<()> {
     let loaded = match &args.scenario {
         Some(path) => Loaded::from_file(path)?,
@@ -68,8 +47,9 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(name) = &args.platform {
         crate::commands::platform::platform_preset(name)?;
     }
-    let mut ride = model::build(&loaded)?;
-    let timing = loaded.scenario.timing();
+    let mut session = Session::new(loaded)?;
+    let timing = session.timing();
+    let loaded = session.loaded().clone();
     if args.check {
         println!(
             "{}: ok ({} steps of {} s, {} rows at {} Hz, {} road wheels)",
@@ -78,14 +58,14 @@ pub fn run(args: Args) -> Result<()> {
             loaded.scenario.dt,
             timing.rows,
             timing.output_rate,
-            ride.wheel_labels().len()
+            session.ride().wheel_labels().len()
         );
         return Ok(());
     }
     prepare_out_dir(&args.out)?;
     let started = Instant::now();
-    let mut frames = crate::view::Frames::new(&outputs::columns(&ride.wheel_labels()), timing.output_rate)?;
-    let summary = simulate(&loaded, ride.as_mut(), timing, &args.out, args.quiet, Some(&mut frames))?;
+    let mut frames = crate::view::Frames::new(session.columns(), timing.output_rate)?;
+    let summary = simulate(&mut session, &args.out, args.quiet, Some(&mut frames))?;
     let cued = match &args.platform {
         Some(name) => Some(crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?),
         None => None,
@@ -103,7 +83,7 @@ pub fn run(args: Args) -> Result<()> {
             timing.rows,
             args.out.display()
         );
-        for name in outputs::SEAT_CHANNELS {
+        for name in SEAT_CHANNELS {
             let s = &seat[name];
             println!(
                 "  {name:<10} peak {:>10.4}  rms {:>10.4}",
@@ -123,114 +103,53 @@ fn prepare_out_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| usage(format!("--out: cannot create '{}': {e}", out.display())))
 }
 
-/// Runs `ride` for the scenario's steps, writing timeseries.csv, summary.json and the plots into
-/// `out`, and handing every row to `view` when given. Returns the summary.
+/// Steps the session to its end, writing timeseries.csv, summary.json, the plots and the report
+/// into `out`, and handing every row to `view` when given. Returns the summary.
 pub fn simulate(
-    loaded: &Loaded,
-    ride: &mut dyn Ride,
-    timing: Timing,
+    session: &mut Session,
     out: &Path,
     quiet: bool,
-    mut view: Option<&mut crate::view::Frames>,
+    view: Option<&mut crate::view::Frames>,
 ) -> Result<Value> {
-    let columns = outputs::columns(&ride.wheel_labels());
-    let mut writer = TimeseriesWriter::create(&out.join("timeseries.csv"), &columns)?;
-    let mut recorder = Recorder::new(columns.clone(), timing.output_rate, timing.rows);
-    let mut row = vec![0.0; columns.len()];
+    let timing = session.timing();
+    let mut writer = TimeseriesWriter::create(&out.join("timeseries.csv"), session.columns())?;
+    let mut plots = PlotRecorder::new(session.columns(), timing.rows);
 
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
-    // Checking the clock every step would cost more than the step; every 1024 steps is plenty.
-    const CLOCK_EVERY: u64 = 1024;
-
-    ride.fill_row(&mut row);
-    writer.write_row(&row)?;
-    recorder.push_row(&row);
-    if let Some(v) = view.as_deref_mut() {
-        v.push_row(&row);
-    }
-    for step in 1..=timing.steps {
-        ride.step().map_err(|e| {
-            anyhow!(
-                "simulation failed at t = {:.6} s (step {step}): {e}; try a smaller dt (now {} s)",
-                ride.time(),
-                loaded.scenario.dt
-            )
-        })?;
-        if step % timing.decimation == 0 {
-            ride.fill_row(&mut row);
-            if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-                return Err(anyhow!(
-                    "simulation failed at t = {:.6} s (step {step}): {} is {}; try a smaller dt (now {} s)",
-                    ride.time(),
-                    columns[j],
-                    row[j],
-                    loaded.scenario.dt
-                ));
-            }
-            writer.write_row(&row)?;
-            recorder.push_row(&row);
-            if let Some(v) = view.as_deref_mut() {
-                v.push_row(&row);
-            }
+    let mut progress = |step: u64| match &bar {
+        Some(b) => b.set_position(step),
+        None if started.elapsed() > Duration::from_secs(1) => {
+            let b = crate::progress::bar(timing.steps, quiet, "run");
+            b.set_position(step);
+            bar = Some(b);
         }
-        if step % CLOCK_EVERY == 0 {
-            match &bar {
-                Some(b) => b.set_position(step),
-                None if started.elapsed() > Duration::from_secs(1) => {
-                    let b = crate::progress::bar(timing.steps, quiet, "run");
-                    b.set_position(step);
-                    bar = Some(b);
-                }
-                None => {}
-            }
+        None => {}
+    };
+    let summary = {
+        let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut writer, &mut plots];
+        if let Some(v) = view {
+            sinks.push(v);
         }
-    }
+        session.run_with_summary(&mut sinks, &mut progress)?
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
 
-    let summary = summary_json(loaded, ride, timing, &row, &recorder)?;
     crate::output::write_json(&out.join("summary.json"), &summary)?;
-    recorder.write_plots(out).context("writing plots")?;
+    plots.write_plots(out).context("writing plots")?;
     writer.commit()?;
     crate::report::write_run_report(out).context("writing report.html")?;
     Ok(summary)
 }
 
-fn summary_json(
-    loaded: &Loaded,
-    ride: &dyn Ride,
-    timing: Timing,
-    last_row: &[f64],
-    recorder: &Recorder,
-) -> Result<Value> {
-    let mut summary = Map::new();
-    summary.insert("scenario_file".into(), json!(loaded.name));
-    summary.insert("scenario".into(), serde_json::to_value(&loaded.scenario)?);
-    summary.insert(
-        "run".into(),
-        json!({
-            "dt": loaded.scenario.dt,
-            "steps": timing.steps,
-            "output_rate": timing.output_rate,
-            "rows": timing.rows,
-            "duration": loaded.scenario.duration,
-            "distance": last_row[1],
-            "final_speed": last_row[2],
-        }),
-    );
-    summary.insert("vehicle".into(), ride.vehicle_json());
-    summary.extend(recorder.summary_sections());
-    if let Some(comfort) = outputs::comfort_section(&recorder.seat, &loaded.scenario)? {
-        summary.insert("comfort".into(), comfort);
-    }
-    Ok(Value::Object(summary))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use scenario::columns::{wheel_label, WHEEL_START};
+    use scenario::Ride;
+    use serde_json::json;
 
     /// A ride whose every channel is a known function of time, failing at a chosen step.
     struct Synthetic {
@@ -241,7 +160,7 @@ mod tests {
 
     impl Ride for Synthetic {
         fn wheel_labels(&self) -> Vec<String> {
-            vec![outputs::wheel_label(true, 0), outputs::wheel_label(false, 0)]
+            vec![wheel_label(true, 0), wheel_label(false, 0)]
         }
         fn step(&mut self) -> std::result::Result<(), String> {
             self.step += 1;
@@ -259,8 +178,8 @@ mod tests {
                 *v = (t * (j + 1) as f64).sin();
             }
             row[0] = t;
-            row[outputs::WHEEL_START + 2] = 1.0;
-            row[outputs::WHEEL_START + 5] = if t > 0.5 { 0.0 } else { 1.0 };
+            row[WHEEL_START + 2] = 1.0;
+            row[WHEEL_START + 5] = if t > 0.5 { 0.0 } else { 1.0 };
         }
         fn vehicle_json(&self) -> Value {
             json!({"name": "synthetic"})
@@ -275,10 +194,10 @@ mod tests {
     #[test]
     fn rows_are_decimated_steps_and_summary_matches_the_file() {
         let loaded = loaded();
-        let timing = loaded.scenario.timing();
         let dir = tempfile::tempdir().unwrap();
-        let mut ride = Synthetic { step: 0, dt: 0.001, fail_at: None };
-        let summary = simulate(&loaded, &mut ride, timing, dir.path(), true, None).unwrap();
+        let ride = Synthetic { step: 0, dt: 0.001, fail_at: None };
+        let mut session = Session::with_ride(loaded, Box::new(ride));
+        let summary = simulate(&mut session, dir.path(), true, None).unwrap();
         let table = crate::table::Table::read(&dir.path().join("timeseries.csv")).unwrap();
         let t = table.column("timeseries.csv", "t").unwrap();
         assert_eq!(t.len(), 251);
@@ -295,10 +214,9 @@ mod tests {
     fn a_failing_step_names_the_time_and_leaves_no_timeseries() {
         let loaded = loaded();
         let dir = tempfile::tempdir().unwrap();
-        let mut ride = Synthetic { step: 0, dt: 0.001, fail_at: Some(321) };
-        let err = simulate(&loaded, &mut ride, loaded.scenario.timing(), dir.path(), true, None)
-            .unwrap_err()
-            .to_string();
+        let ride = Synthetic { step: 0, dt: 0.001, fail_at: Some(321) };
+        let mut session = Session::with_ride(loaded, Box::new(ride));
+        let err = simulate(&mut session, dir.path(), true, None).unwrap_err().to_string();
         assert!(
             err.contains("t = 0.321") && err.contains("hull energy ran away") && err.contains("smaller dt"),
             "{err}"

@@ -1,13 +1,12 @@
 //! The `[terrain]` table as a `terrain::Profile`: the base course (flat, ISO 8608 random road or a
 //! CSV file) with the obstacles added onto it.
 
-use anyhow::Result;
 use terrain::{Base, Feature, OnTracks, Placement, Profile, ProfileBuilder, RandomProfile, Roughness};
 
-use super::scenario::{
+use crate::schema::{
     iso_class, rms_definition, Loaded, ObstacleSpec, COURSE_MARGIN, DEFAULT_DITCH_WALL_SLOPE, DEFAULT_SPACING,
 };
-use crate::error::usage;
+use crate::{Error, Result};
 
 /// ISO 8608 waviness when `waviness` is not given.
 const DEFAULT_WAVINESS: f64 = 2.0;
@@ -25,7 +24,7 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
         "iso8608" => {
             let waviness = t.waviness.unwrap_or(DEFAULT_WAVINESS);
             let roughness = if let Some(class) = &t.class {
-                let class = iso_class(class).map_err(|m| usage(format!("{name}: {m}")))?;
+                let class = iso_class(class).map_err(|m| Error::invalid(format!("{name}: {m}")))?;
                 if t.waviness.is_some() {
                     Roughness::Spectrum { gd0: class.gd0(), waviness }
                 } else {
@@ -34,8 +33,8 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
             } else if let Some(gd0) = t.gd0 {
                 Roughness::Spectrum { gd0, waviness }
             } else {
-                let definition =
-                    rms_definition(t.rms_definition.as_deref()).map_err(|m| usage(format!("{name}: {m}")))?;
+                let definition = rms_definition(t.rms_definition.as_deref())
+                    .map_err(|m| Error::invalid(format!("{name}: {m}")))?;
                 Roughness::Rms { rms: t.rms.unwrap_or(0.0), waviness, definition }
             };
             let road = RandomProfile::new(roughness).with_seed(sc.seed);
@@ -46,10 +45,12 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
             let path = loaded.base_dir.join(relative);
             let shown = path.display().to_string();
             let text = std::fs::read_to_string(&path)
-                .map_err(|e| usage(format!("{name}: [terrain] path: cannot read '{shown}': {e}")))?;
+                .map_err(|e| Error::invalid(format!("{name}: [terrain] path: cannot read '{shown}': {e}")))?;
             let course = terrain::import::parse_csv(&text, gauge).map_err(|e| match e {
-                terrain::TerrainError::Csv { line, reason } => usage(format!("{shown}:{line}: {reason}")),
-                other => usage(format!("{shown}: {other}")),
+                terrain::TerrainError::Csv { line, reason } => {
+                    Error::invalid(format!("{shown}:{line}: {reason}"))
+                }
+                other => Error::invalid(format!("{shown}: {other}")),
             })?;
             if t.obstacles.is_empty() {
                 return Ok(course);
@@ -63,7 +64,7 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
     for o in &t.obstacles {
         builder = builder.feature(feature(o), placement(o));
     }
-    builder.build().map_err(|e| usage(format!("{name}: {}", describe(&e))))
+    builder.build().map_err(|e| Error::invalid(format!("{name}: {}", describe(&e))))
 }
 
 /// The terrain crate's error with its field spelled as the scenario key.

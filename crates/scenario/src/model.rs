@@ -2,16 +2,14 @@
 //! profile, the manoeuvre and the events, and the [`Ride`] over `vehicle::Simulation` that the run
 //! loop drives.
 
-use anyhow::Result;
 use serde_json::Value;
 use vehicle::{Event, Manoeuvre, Simulation, SpeedProfile, StepSettings, VehicleError, VehicleParams};
 
-use super::outputs::{self, PER_WHEEL, WHEEL_START};
-use super::scenario::{
+use crate::columns::{self, PER_WHEEL, WHEEL_START};
+use crate::schema::{
     Loaded, Scenario, DEFAULT_MAX_ACCELERATION, DEFAULT_MAX_DECELERATION, DEFAULT_SPEED_KMH,
 };
-use super::Ride;
-use crate::error::usage;
+use crate::{Error, Result};
 
 /// Builds the simulation of a checked scenario. Everything the scenario asks for that the model
 /// refuses (a parameter, a step, a terrain file line) is a usage error naming the key.
@@ -26,7 +24,7 @@ pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
     let name = &loaded.name;
     let sc = &loaded.scenario;
     let params = vehicle_params(loaded)?;
-    let ground = super::course::build(loaded, params.track.gauge)?;
+    let ground = crate::course::build(loaded, params.track.gauge)?;
     let settings = StepSettings {
         shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
         ..StepSettings::new(sc.dt)
@@ -38,7 +36,7 @@ pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
         events(sc, params.hull.com),
         settings,
     )
-    .map_err(|e| usage(describe_build_error(name, &e)))?;
+    .map_err(|e| Error::invalid(describe_build_error(name, &e)))?;
     Ok((sim, params))
 }
 
@@ -48,13 +46,12 @@ pub fn vehicle_params(loaded: &Loaded) -> Result<VehicleParams> {
     let name = &loaded.name;
     let spec = &loaded.scenario.vehicle;
     let mut params = match (&spec.preset, &spec.file) {
-        (_, Some(file)) if loaded.base_dir == std::path::Path::new(".") => {
-            crate::commands::vehicle::read_file(file)?
+        (_, Some(file)) if loaded.base_dir == std::path::Path::new(".") => read_vehicle_file(file)?,
+        (_, Some(file)) => read_vehicle_file(&loaded.base_dir.join(file))?,
+        (Some(preset), None) => {
+            vehicle_preset("[vehicle] preset", preset).map_err(|e| Error::invalid(format!("{name}: {e}")))?
         }
-        (_, Some(file)) => crate::commands::vehicle::read_file(&loaded.base_dir.join(file))?,
-        (Some(preset), None) => crate::args::vehicle_preset("[vehicle] preset", preset)
-            .map_err(|e| usage(format!("{name}: {e}")))?,
-        (None, None) => return Err(usage(format!("{name}: [vehicle]: needs preset or file"))),
+        (None, None) => return Err(Error::invalid(format!("{name}: [vehicle]: needs preset or file"))),
     };
     if let Some(mass) = spec.mass {
         params.hull.mass = mass;
@@ -70,8 +67,27 @@ pub fn vehicle_params(loaded: &Loaded) -> Result<VehicleParams> {
             }
         }
     }
-    params.validate().map_err(|e| usage(format!("{name}: [vehicle]: {e}")))?;
+    params.validate().map_err(|e| Error::invalid(format!("{name}: [vehicle]: {e}")))?;
     Ok(params)
+}
+
+/// A vehicle preset by name; the error names `what` (the flag or key) and lists the presets.
+pub fn vehicle_preset(what: &str, name: &str) -> Result<VehicleParams> {
+    vehicle::presets::by_name(name).ok_or_else(|| {
+        Error::invalid(format!(
+            "{what}: unknown vehicle preset '{name}'; presets: {}",
+            vehicle::presets::NAMES.join(", ")
+        ))
+    })
+}
+
+/// Reads and checks a vehicle file; every problem is one line naming the file, the line and the
+/// key.
+pub fn read_vehicle_file(path: &std::path::Path) -> Result<VehicleParams> {
+    let name = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| Error::invalid(format!("{name}: cannot read: {e}")))?;
+    vehicle::vehicle_file::from_toml(&name, &text).map_err(|e| Error::invalid(e.to_string()))
 }
 
 /// The `[motion]` table as the vehicle model's manoeuvre (km/h → m/s).
@@ -122,6 +138,26 @@ fn describe_build_error(name: &str, err: &VehicleError) -> String {
     }
 }
 
+/// A simulation as a [`crate::Session`] steps it; [`VehicleRide`] drives the vehicle crate (tests
+/// drive synthetic ones).
+pub trait Ride: Send {
+    /// Wheel labels in row order (`L1` .. `Rn`, see [`columns::wheel_label`]).
+    fn wheel_labels(&self) -> Vec<String>;
+    /// Advances one step; the error text says what went wrong (the caller adds the time).
+    fn step(&mut self) -> std::result::Result<(), String>;
+    /// Whether the vehicle is overturning (tilted past its static stability angle), as a failed
+    /// step reports it.
+    fn overturned(&self) -> bool {
+        false
+    }
+    /// s, simulated time.
+    fn time(&self) -> f64;
+    /// Fills a row in the column order of [`columns::columns`].
+    fn fill_row(&self, row: &mut [f64]);
+    /// The vehicle's parameters for summary.json.
+    fn vehicle_json(&self) -> Value;
+}
+
 /// [`Ride`] over the vehicle crate's simulation.
 pub struct VehicleRide {
     sim: Simulation,
@@ -133,7 +169,7 @@ impl VehicleRide {
     pub fn new(sim: Simulation, params: VehicleParams) -> Self {
         let per_side = sim.wheel_count() / 2;
         let labels =
-            (0..sim.wheel_count()).map(|i| outputs::wheel_label(i < per_side, i % per_side)).collect();
+            (0..sim.wheel_count()).map(|i| columns::wheel_label(i < per_side, i % per_side)).collect();
         Self { sim, params, labels }
     }
 }

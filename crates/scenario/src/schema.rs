@@ -9,14 +9,13 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use crate::error::usage;
+use crate::{Error, Result};
 
 /// The built-in default scenario: the `mbt` over an ISO 8608 class D road at 30 km/h for 60 s with
 /// one shot fired and a ditch. examples/default.toml is this very file.
-pub const DEFAULT_SCENARIO: &str = include_str!("../../../../../examples/default.toml");
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../examples/default.toml");
 
 /// Label used in messages for the built-in scenario.
 pub const DEFAULT_NAME: &str = "built-in default scenario";
@@ -293,7 +292,8 @@ impl Loaded {
     /// Reads and checks a scenario file (exit-2 errors naming the key on failure).
     pub fn from_file(path: &Path) -> Result<Self> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| usage(format!("{name}: cannot read: {e}")))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| Error::invalid(format!("{name}: cannot read: {e}")))?;
         let base_dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -308,10 +308,10 @@ impl Loaded {
 
     pub fn from_text(name: &str, text: &str, base_dir: PathBuf) -> Result<Self> {
         let scenario: Scenario =
-            toml::from_str(text).map_err(|e| usage(describe_toml_error(name, text, &e)))?;
+            toml::from_str(text).map_err(|e| Error::invalid(describe_toml_error(name, text, &e)))?;
         scenario.check().map_err(|e| {
             let line = e.key.and_then(|key| vehicle::vehicle_file::key_line(text, key));
-            usage(match line {
+            Error::invalid(match line {
                 Some(line) => format!("{name}:{line}: {}", e.message),
                 None => format!("{name}: {}", e.message),
             })
