@@ -10,6 +10,7 @@ pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod output;
+pub mod parquet;
 pub mod plot;
 pub mod progress;
 pub mod report;
