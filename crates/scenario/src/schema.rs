@@ -403,10 +403,11 @@ impl Scenario {
     fn validate_timing(&self) -> std::result::Result<(), Invalid> {
         positive("duration", self.duration)?;
         positive("dt", self.dt)?;
-        if self.dt > 0.1 {
+        if self.dt > vehicle::MAX_STEP {
             return Err(format!(
-                "dt: {} s is far too coarse for the ride model; use 0.01 s or less",
-                self.dt
+                "dt: {} s is too coarse: above {} s the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 0.001 s",
+                self.dt,
+                vehicle::MAX_STEP
             )
             .into());
         }

@@ -87,9 +87,15 @@ impl Session {
         hand_out(recorder.as_deref_mut(), sinks, &self.row)?;
         for step in 1..=self.timing.steps {
             self.ride.step().map_err(|e| {
+                // the model's own advice (a step size, an overturn's cause) stands; otherwise the step
+                let advice = if e.contains("dt") || self.ride.overturned() {
+                    String::new()
+                } else {
+                    format!("; try a smaller dt (now {dt} s)")
+                };
                 Error::failed(format!(
-                    "simulation failed at t = {:.6} s (step {step}): {e}; try a smaller dt (now {dt} s)",
-                    self.ride.time(),
+                    "simulation failed at t = {:.6} s (step {step}): {e}{advice}",
+                    self.ride.time()
                 ))
             })?;
             if step % self.timing.decimation == 0 {

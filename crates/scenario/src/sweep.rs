@@ -406,7 +406,20 @@ impl Spec {
                 self.run_error(index, &keys, &values, blamed, &e.message)
             })?;
             let loaded = Loaded { scenario, name: self.base_name.clone(), base_dir: self.base_dir.clone() };
+            // the vehicle with its overrides (cheap); the whole model of the first run below
+            crate::model::vehicle_params(&loaded).map_err(|e| {
+                let message = e.to_string();
+                let blamed = keys.iter().find(|k| message.contains(k.rsplit('.').next().unwrap_or(k)));
+                self.run_error(index, &keys, &values, blamed, &message)
+            })?;
             runs.push(Run { index, values, loaded });
+        }
+        // what only building finds (a terrain file's line, the model's own limits) is found
+        // before any run starts, for the values all runs share
+        if let Some(first) = runs.first() {
+            if let Err(Error::Invalid(message)) = Session::new(first.loaded.clone()) {
+                return Err(self.run_error(0, &keys, &first.values, None, &message));
+            }
         }
         Ok(runs)
     }

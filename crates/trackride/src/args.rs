@@ -12,6 +12,14 @@ pub fn vehicle_preset(flag: &str, name: &str) -> Result<vehicle::VehicleParams> 
     Ok(scenario::model::vehicle_preset(flag, name)?)
 }
 
+/// A whole number from `low` to `high`.
+pub fn count(flag: &str, text: &str, low: usize, high: usize) -> Result<usize> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (low..=high).contains(&n) => Ok(n),
+        _ => Err(usage(format!("{flag}: expected a whole number from {low} to {high}, got '{text}'"))),
+    }
+}
+
 /// A finite number.
 pub fn number(flag: &str, text: &str) -> Result<f64> {
     let value: f64 = text.trim().parse().map_err(|_| usage(format!("{flag}: '{text}' is not a number")))?;

@@ -25,6 +25,8 @@ pub enum Command {
     Terrain(commands::terrain::TerrainCommand),
     /// Run a ride scenario (the built-in default when no file is given).
     Run(commands::run::Args),
+    /// Many runs of one scenario with keys varied (grid, Latin hypercube), on all cores or shards.
+    Sweep(commands::sweep::Args),
     /// Modal analysis of a vehicle (preset or vehicle file) about static equilibrium.
     Modes(commands::modes::Args),
     /// ISO 2631 / absorbed-power evaluation of a recorded seat signal.

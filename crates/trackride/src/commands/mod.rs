@@ -11,6 +11,7 @@ pub mod platform;
 pub mod requirements;
 pub mod ride_limit;
 pub mod run;
+pub mod sweep;
 pub mod terrain;
 pub mod tune;
 pub mod vehicle;
@@ -25,6 +26,7 @@ pub fn dispatch(command: Command) -> Result<()> {
         Command::Oscillator(args) => oscillator::run(args),
         Command::Terrain(cmd) => terrain::run(cmd),
         Command::Run(args) => run::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Modes(args) => modes::run(args),
         Command::Comfort(args) => comfort::run(args),
         Command::RideLimit(args) => ride_limit::run(args),

@@ -55,7 +55,7 @@ pub(crate) use state::{Rates, State};
 
 pub use crate::drivetrain::{HEADING_GAIN, POSITION_GAIN, SPEED_GAIN, YAW_RATE_GAIN};
 pub use sample::{Sample, WheelSample};
-pub use settings::{Integrator, StepSettings};
+pub use settings::{Integrator, StepSettings, MAX_STEP};
 
 /// A ride simulation: a vehicle driving a manoeuvre over a terrain, stepped at a fixed `dt`.
 ///
@@ -100,7 +100,7 @@ impl Simulation {
         if !dt.is_finite() || dt <= 0.0 {
             return Err(VehicleError::InvalidStep { dt, reason: "must be positive and finite".into() });
         }
-        if dt > 5e-3 {
+        if dt > settings::MAX_STEP {
             return Err(VehicleError::InvalidStep {
                 dt,
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),

@@ -1,6 +1,10 @@
 //! How a run is stepped: the time step, the integration scheme and the switches that change what
 //! a step computes, in one struct ([`StepSettings`]) as the simulation's builders take it.
 
+/// s, the largest time step the model takes: above it the wheel-hop modes (≈ 20–30 Hz) are not
+/// resolved.
+pub const MAX_STEP: f64 = 5e-3;
+
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
