@@ -69,7 +69,10 @@ pub fn write_run_report(out_dir: &Path) -> Result<()> {
 
 /// The page of [`write_run_report`] as a string.
 pub fn run_report_html(out_dir: &Path) -> Result<String> {
-    let table = Table::read(&out_dir.join("timeseries.csv"))?;
+    let table = match Table::read_run_timeseries(out_dir)? {
+        Some((table, _)) => table,
+        None => Table::read(&out_dir.join("timeseries.csv"))?,
+    };
     let summary_path = out_dir.join("summary.json");
     let text = std::fs::read_to_string(&summary_path)
         .with_context(|| format!("reading '{}'", summary_path.display()))?;

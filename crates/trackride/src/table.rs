@@ -82,6 +82,45 @@ impl Table {
         Ok(Self { headers, columns, index })
     }
 
+    /// A table of columns already in memory (a Parquet file's), by header.
+    pub fn from_columns(name: &str, headers: Vec<String>, columns: Vec<Vec<f64>>) -> Result<Self> {
+        let mut index = HashMap::new();
+        for (j, h) in headers.iter().enumerate() {
+            if index.insert(h.clone(), j).is_some() {
+                return Err(usage(format!("{name}: column '{h}' appears twice")));
+            }
+        }
+        if columns.len() != headers.len() || columns.iter().any(|c| c.len() != columns[0].len()) {
+            return Err(usage(format!("{name}: columns of unequal length")));
+        }
+        Ok(Self { headers, columns, index })
+    }
+
+    /// The timeseries a run left in `dir`: timeseries.csv, or timeseries.parquet from `run --format
+    /// parquet`; with the file's name for messages. `None` when the folder has neither.
+    pub fn read_run_timeseries(dir: &Path) -> Result<Option<(Self, String)>> {
+        let csv = dir.join("timeseries.csv");
+        if csv.is_file() {
+            return Ok(Some((Self::read(&csv)?, csv.display().to_string())));
+        }
+        let parquet = dir.join("timeseries.parquet");
+        if !parquet.is_file() {
+            return Ok(None);
+        }
+        let name = parquet.display().to_string();
+        let mut headers = Vec::new();
+        let mut columns = Vec::new();
+        for (header, data) in crate::parquet::read_table(&parquet).map_err(|e| usage(format!("{e:#}")))? {
+            let values = match data {
+                crate::parquet::ColumnData::F64(v) => v,
+                _ => return Err(usage(format!("{name}: column '{header}' is not a float64 column"))),
+            };
+            headers.push(header);
+            columns.push(values);
+        }
+        Ok(Some((Self::from_columns(&name, headers, columns)?, name)))
+    }
+
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)
     }

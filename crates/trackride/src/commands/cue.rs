@@ -83,12 +83,9 @@ pub fn read_seat_signals(dir: &Path) -> Result<(Vec<f64>, RunSignals)> {
     if !dir.is_dir() {
         return Err(usage(format!("RUN_DIR: '{}' is not a folder", dir.display())));
     }
-    let path = dir.join("timeseries.csv");
-    if !path.is_file() {
+    let Some((table, name)) = Table::read_run_timeseries(dir)? else {
         return Err(usage(format!("RUN_DIR: '{}' has no timeseries.csv", dir.display())));
-    }
-    let table = Table::read(&path)?;
-    let name = path.display().to_string();
+    };
     let rate = table.sample_rate(&name, "t")?;
     let col = |c: &str| table.column(&name, c).map(|v| v.to_vec());
     let signals = RunSignals {

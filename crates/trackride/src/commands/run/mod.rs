@@ -17,7 +17,7 @@ use scenario::{Loaded, SampleSink, Session};
 use serde_json::Value;
 
 use crate::error::usage;
-use outputs::{PlotRecorder, TimeseriesWriter};
+use outputs::{Format, PlotRecorder, Timeseries, TimeseriesWriter};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -33,6 +33,10 @@ pub struct Args {
     /// Only read, check and build the scenario; write nothing.
     #[arg(long)]
     pub check: bool,
+    /// Timeseries file format: csv (timeseries.csv) or parquet (timeseries.parquet, the same
+    /// columns; pandas, pyarrow and MATLAB's parquetread read it).
+    #[arg(long, default_value = "csv")]
+    pub format: String,
     /// Also cue the run onto this motion-platform preset (see `trackride platform list`), writing
     /// platform.csv and cueing.json beside the timeseries, as `trackride cue` does.
     #[arg(long)]
@@ -47,6 +51,11 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(name) = &args.platform {
         crate::commands::platform::platform_preset(name)?;
     }
+    let format = match args.format.as_str() {
+        "csv" => Format::Csv,
+        "parquet" => Format::Parquet,
+        other => return Err(usage(format!("--format: '{other}' is not one of csv, parquet"))),
+    };
     let mut session = Session::new(loaded)?;
     let timing = session.timing();
     let loaded = session.loaded().clone();
@@ -65,7 +74,7 @@ pub fn run(args: Args) -> Result<()> {
     prepare_out_dir(&args.out)?;
     let started = Instant::now();
     let mut frames = crate::view::Frames::new(session.columns(), timing.output_rate)?;
-    let summary = simulate(&mut session, &args.out, args.quiet, Some(&mut frames))?;
+    let summary = simulate(&mut session, &args.out, format, args.quiet, Some(&mut frames))?;
     let cued = match &args.platform {
         Some(name) => Some(crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?),
         None => None,
@@ -108,11 +117,20 @@ fn prepare_out_dir(out: &Path) -> Result<()> {
 pub fn simulate(
     session: &mut Session,
     out: &Path,
+    format: Format,
     quiet: bool,
     view: Option<&mut crate::view::Frames>,
 ) -> Result<Value> {
     let timing = session.timing();
-    let mut writer = TimeseriesWriter::create(&out.join("timeseries.csv"), session.columns())?;
+    let mut writer = match format {
+        Format::Csv => {
+            Timeseries::Csv(TimeseriesWriter::create(&out.join("timeseries.csv"), session.columns())?)
+        }
+        Format::Parquet => Timeseries::Parquet(crate::parquet::ParquetTimeseriesWriter::create(
+            &out.join("timeseries.parquet"),
+            session.columns(),
+        )?),
+    };
     let mut plots = PlotRecorder::new(session.columns(), timing.rows);
 
     let started = Instant::now();
@@ -197,7 +215,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let ride = Synthetic { step: 0, dt: 0.001, fail_at: None };
         let mut session = Session::with_ride(loaded, Box::new(ride));
-        let summary = simulate(&mut session, dir.path(), true, None).unwrap();
+        let summary = simulate(&mut session, dir.path(), Format::Csv, true, None).unwrap();
         let table = crate::table::Table::read(&dir.path().join("timeseries.csv")).unwrap();
         let t = table.column("timeseries.csv", "t").unwrap();
         assert_eq!(t.len(), 251);
@@ -216,7 +234,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let ride = Synthetic { step: 0, dt: 0.001, fail_at: Some(321) };
         let mut session = Session::with_ride(loaded, Box::new(ride));
-        let err = simulate(&mut session, dir.path(), true, None).unwrap_err().to_string();
+        let err = simulate(&mut session, dir.path(), Format::Csv, true, None).unwrap_err().to_string();
         assert!(
             err.contains("t = 0.321") && err.contains("hull energy ran away") && err.contains("smaller dt"),
             "{err}"

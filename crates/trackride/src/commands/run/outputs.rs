@@ -52,6 +52,38 @@ impl TimeseriesWriter {
     }
 }
 
+/// The timeseries file of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    Parquet,
+}
+
+/// The timeseries writer of a run in its format.
+pub enum Timeseries {
+    Csv(TimeseriesWriter),
+    Parquet(crate::parquet::ParquetTimeseriesWriter),
+}
+
+impl Timeseries {
+    pub fn commit(self) -> Result<()> {
+        match self {
+            Timeseries::Csv(w) => w.commit(),
+            Timeseries::Parquet(w) => w.commit(),
+        }
+    }
+}
+
+impl SampleSink for Timeseries {
+    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+        match self {
+            Timeseries::Csv(w) => w.write_row(row),
+            Timeseries::Parquet(w) => w.write_row(row),
+        }
+        .map_err(|e| format!("{e:#}"))
+    }
+}
+
 impl SampleSink for TimeseriesWriter {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
         self.write_row(row).map_err(|e| format!("{e:#}"))
