@@ -67,6 +67,12 @@ pub fn write_run_report(out_dir: &Path) -> Result<()> {
     crate::output::write_atomic(&out_dir.join("report.html"), html.as_bytes())
 }
 
+/// Writes `out_dir/report.html` of a run from its timeseries and summary in memory.
+pub fn write_run_report_of(out_dir: &Path, table: &Table, summary: &Value) -> Result<()> {
+    let html = report_html(table, summary)?;
+    crate::output::write_atomic(&out_dir.join("report.html"), html.as_bytes())
+}
+
 /// The page of [`write_run_report`] as a string.
 pub fn run_report_html(out_dir: &Path) -> Result<String> {
     let table = match Table::read_run_timeseries(out_dir)? {
@@ -78,6 +84,11 @@ pub fn run_report_html(out_dir: &Path) -> Result<String> {
         .with_context(|| format!("reading '{}'", summary_path.display()))?;
     let summary: Value =
         serde_json::from_str(&text).with_context(|| format!("'{}' is not JSON", summary_path.display()))?;
+    report_html(&table, &summary)
+}
+
+/// The page of a run with the timeseries `table` and `summary`.
+fn report_html(table: &Table, summary: &Value) -> Result<String> {
     let comfort = match summary.get("comfort").filter(|c| c.is_object()) {
         Some(c) => c.clone(),
         None => evaluate_from_table(&table)?.unwrap_or(Value::Null),

@@ -132,6 +132,7 @@ pub fn simulate(
         )?),
     };
     let mut plots = PlotRecorder::new(session.columns(), timing.rows);
+    let mut kept = KeptRows::new(session.columns(), timing.rows);
 
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
@@ -145,7 +146,7 @@ pub fn simulate(
         None => {}
     };
     let summary = {
-        let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut writer, &mut plots];
+        let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut writer, &mut plots, &mut kept];
         if let Some(v) = view {
             sinks.push(v);
         }
@@ -158,8 +159,45 @@ pub fn simulate(
     crate::output::write_json(&out.join("summary.json"), &summary)?;
     plots.write_plots(out).context("writing plots")?;
     writer.commit()?;
-    crate::report::write_run_report(out).context("writing report.html")?;
+    match kept.into_table(session.columns())? {
+        Some(table) => crate::report::write_run_report_of(out, &table, &summary),
+        None => crate::report::write_run_report(out),
+    }
+    .context("writing report.html")?;
     Ok(summary)
+}
+
+/// Values of a run kept in memory for its report, so the page is drawn without reading the
+/// timeseries back; a run longer than this reads it back instead (8 bytes a value: 128 MB).
+const KEPT_VALUES: u64 = 1 << 24;
+
+/// Every row of a run, column by column, when the run is short enough ([`KEPT_VALUES`]).
+struct KeptRows {
+    columns: Option<Vec<Vec<f64>>>,
+}
+
+impl KeptRows {
+    fn new(columns: &[String], rows: u64) -> Self {
+        let keep = rows.saturating_mul(columns.len() as u64) <= KEPT_VALUES;
+        Self { columns: keep.then(|| columns.iter().map(|_| Vec::with_capacity(rows as usize)).collect()) }
+    }
+
+    fn into_table(self, headers: &[String]) -> Result<Option<crate::table::Table>> {
+        self.columns
+            .map(|columns| crate::table::Table::from_columns("timeseries", headers.to_vec(), columns))
+            .transpose()
+    }
+}
+
+impl SampleSink for KeptRows {
+    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+        if let Some(columns) = &mut self.columns {
+            for (column, v) in columns.iter_mut().zip(row) {
+                column.push(*v);
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
