@@ -24,7 +24,7 @@ use parquet::schema::types::{ColumnPath, Type};
 use crate::output::AtomicFile;
 
 /// Rows buffered per column before they are written out as one row group: 64 Ki rows of the
-/// timeseries (about 35 columns) hold 18 MB, and a reader needs no more than one row group in
+/// m113's 48 timeseries columns hold 25 MB, and a reader needs no more than one row group in
 /// memory at a time.
 pub const ROW_GROUP_ROWS: usize = 1 << 16;
 
