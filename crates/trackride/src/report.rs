@@ -91,7 +91,7 @@ pub fn run_report_html(out_dir: &Path) -> Result<String> {
 fn report_html(table: &Table, summary: &Value) -> Result<String> {
     let comfort = match summary.get("comfort").filter(|c| c.is_object()) {
         Some(c) => c.clone(),
-        None => evaluate_from_table(&table)?.unwrap_or(Value::Null),
+        None => evaluate_from_table(table)?.unwrap_or(Value::Null),
     };
 
     let title = summary["scenario_file"].as_str().unwrap_or("trackride run").to_string();
@@ -101,7 +101,7 @@ fn report_html(table: &Table, summary: &Value) -> Result<String> {
     page.push_str(STYLE);
     page.push_str("</head>\n<body>\n");
     let _ = writeln!(page, "<h1>trackride run: {}</h1>", escape(&title));
-    page.push_str(&run_line(&summary));
+    page.push_str(&run_line(summary));
     page.push_str("<p class=\"run\"><a href=\"view.html\">3D replay of the ride</a> (view.html, beside this page)</p>\n");
 
     page.push_str("<h2>Driver's seat: metrics and limits</h2>\n");
@@ -109,10 +109,10 @@ fn report_html(table: &Table, summary: &Value) -> Result<String> {
     page.push_str(&metrics_table(&comfort));
     page.push_str(&shocks_table(&comfort));
     page.push_str(&axes_table(&comfort));
-    page.push_str(&seat_table(&summary));
+    page.push_str(&seat_table(summary));
 
     page.push_str("<h2>Plots</h2>\n");
-    for (caption, charts, panel_height) in charts(&table)? {
+    for (caption, charts, panel_height) in charts(table)? {
         let svg = render_svg(&charts, 1100, panel_height)?;
         let _ = writeln!(
             page,

@@ -126,10 +126,10 @@ pub fn simulate(
         Format::Csv => {
             Timeseries::Csv(TimeseriesWriter::create(&out.join("timeseries.csv"), session.columns())?)
         }
-        Format::Parquet => Timeseries::Parquet(crate::parquet::ParquetTimeseriesWriter::create(
+        Format::Parquet => Timeseries::Parquet(Box::new(crate::parquet::ParquetTimeseriesWriter::create(
             &out.join("timeseries.parquet"),
             session.columns(),
-        )?),
+        )?)),
     };
     let mut plots = PlotRecorder::new(session.columns(), timing.rows);
     let mut kept = KeptRows::new(session.columns(), timing.rows);

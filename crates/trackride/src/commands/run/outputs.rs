@@ -62,7 +62,7 @@ pub enum Format {
 /// The timeseries writer of a run in its format.
 pub enum Timeseries {
     Csv(TimeseriesWriter),
-    Parquet(crate::parquet::ParquetTimeseriesWriter),
+    Parquet(Box<crate::parquet::ParquetTimeseriesWriter>),
 }
 
 impl Timeseries {
