@@ -115,6 +115,7 @@ impl ProfileBuilder {
         require_positive("gauge", self.gauge)?;
         require_positive("length", self.length)?;
         require_positive("ds", self.ds)?;
+        crate::profile::check_grid(self.length, self.ds)?;
         let samples = (self.length / self.ds).round() as usize + 1;
         if samples < 2 {
             return Err(TerrainError::invalid("ds", format!("{} m leaves fewer than two samples", self.ds)));

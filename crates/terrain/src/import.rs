@@ -9,7 +9,7 @@
 //! queries.
 
 use crate::error::{require_positive, TerrainError};
-use crate::profile::{Profile, TrackProfile};
+use crate::profile::{Profile, TrackProfile, MAX_LENGTH, MAX_SAMPLES};
 
 /// Parses a course. `gauge` (m) is the lateral distance of the track lines. Errors carry the
 /// 1-based line number (the header is line 1 when the file starts with it).
@@ -53,6 +53,8 @@ pub fn parse_csv(text: &str, gauge: f64) -> Result<Profile, TerrainError> {
     let mut s = Vec::new();
     let mut left = Vec::new();
     let mut right = Vec::new();
+    // the smallest step and the line it ends on: an uneven course is resampled at it
+    let mut smallest: Option<(f64, usize)> = None;
     for (line, text) in lines {
         let cells: Vec<&str> = text.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
@@ -86,6 +88,21 @@ pub fn parse_csv(text: &str, gauge: f64) -> Result<Profile, TerrainError> {
                 ));
             }
         }
+        if let Some(&first) = s.first() {
+            if position - first > MAX_LENGTH {
+                return Err(TerrainError::csv(
+                    line,
+                    format!(
+                        "s = {position:?} m is more than {MAX_LENGTH:?} m after the first row's {first:?} m, \
+                         longer than a course may be"
+                    ),
+                ));
+            }
+            let step = position - s[s.len() - 1];
+            if smallest.is_none_or(|(d, _)| step < d) {
+                smallest = Some((step, line));
+            }
+        }
         s.push(position);
         left.push(cell(left_col)?);
         right.push(cell(right_col)?);
@@ -96,8 +113,26 @@ pub fn parse_csv(text: &str, gauge: f64) -> Result<Profile, TerrainError> {
             format!("fewer than two rows of data ({} found)", s.len()),
         ));
     }
+    let span = s[s.len() - 1] - s[0];
+    if let Some((step, line)) = smallest.filter(|(step, _)| span / step + 1.0 > MAX_SAMPLES as f64) {
+        if !is_even(&s) {
+            return Err(TerrainError::csv(
+                line,
+                format!(
+                    "a step of {step:?} m in uneven rows: resampling {span:?} m at it would be more than \
+                     {MAX_SAMPLES:.0e} samples; space the rows evenly or further apart"
+                ),
+            ));
+        }
+    }
     let (ds, left, right) = to_uniform_grid(&s, left, right);
     Ok(Profile { gauge, left: TrackProfile::new(s[0], ds, left), right: TrackProfile::new(s[0], ds, right) })
+}
+
+/// Whether every step is within 1e-6 relative of the mean step.
+fn is_even(s: &[f64]) -> bool {
+    let mean_step = (s[s.len() - 1] - s[0]) / (s.len() - 1) as f64;
+    s.windows(2).all(|w| ((w[1] - w[0]) - mean_step).abs() <= 1e-6 * mean_step)
 }
 
 /// The samples on a uniform grid (spacing, left, right): unchanged when already evenly spaced.
@@ -105,8 +140,7 @@ fn to_uniform_grid(s: &[f64], left: Vec<f64>, right: Vec<f64>) -> (f64, Vec<f64>
     let span = s[s.len() - 1] - s[0];
     let mean_step = span / (s.len() - 1) as f64;
     let min_step = s.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
-    let even = s.windows(2).all(|w| ((w[1] - w[0]) - mean_step).abs() <= 1e-6 * mean_step);
-    if even {
+    if is_even(s) {
         return (mean_step, left, right);
     }
     let intervals = (span / min_step).ceil() as usize;
@@ -165,5 +199,19 @@ mod tests {
         assert!(err("s,z_left\n0,1\n").starts_with("line 1: column 'z_left' without"));
         assert!(err("s,z\n0,1\n").starts_with("line 1: fewer than two rows"));
         assert_eq!(err(""), "line 1: the file is empty");
+    }
+
+    #[test]
+    fn a_course_too_long_or_too_fine_to_hold_is_refused_at_its_line() {
+        // -1e308 to 1e308 spans more than f64 holds; an even course with the step 1e308 m
+        assert!(err("s,z\n-1e308,0\n1e308,0\n").starts_with("line 3: s = 1e308 m is more than"));
+        assert!(err("s,z\n0,0\n1e308,0\n2e308,0\n").starts_with("line 3: s = "));
+        // uneven, resampled at the 1 µm step: 1e13 samples
+        let e = err("s,z\n0,0\n0.000001,0\n# gap\n1e7,0\n");
+        assert!(e.starts_with("line 5: s = 10000000.0 m is more than 1000000.0 m"), "{e}");
+        let e = err("s,z\n0,0\n0.000001,0\n1e3,0\n");
+        assert!(e.starts_with("line 3: a step of 1e-6 m in uneven rows"), "{e}");
+        // an even course of tiny steps is kept as it is
+        assert_eq!(parse_csv("s,z\n0,0\n1e-300,0\n2e-300,0\n", 2.0).unwrap().left.samples().len(), 3);
     }
 }

@@ -233,17 +233,12 @@ impl RandomProfile {
         require_positive("gauge", gauge)?;
         require_positive("length", length)?;
         require_positive("ds", ds)?;
+        crate::profile::check_grid(length, ds)?;
         let samples = (length / ds).round() as usize + 1;
         if samples < 2 {
             return Err(TerrainError::invalid(
                 "ds",
                 format!("{ds} m leaves fewer than two samples over {length} m"),
-            ));
-        }
-        if samples > 500_000_000 {
-            return Err(TerrainError::invalid(
-                "ds",
-                format!("{samples} samples is more than 5e8; use a coarser ds"),
             ));
         }
         let nyquist = 0.5 / ds;

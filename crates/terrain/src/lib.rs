@@ -43,5 +43,5 @@ pub use envelope::RollingEnvelope;
 pub use error::TerrainError;
 pub use features::{Base, Feature, OnTracks, PlacedFeature, Placement, ProfileBuilder};
 pub use iso8608::{IsoClass, RandomProfile, Roughness, TrackCorrelation};
-pub use profile::{CellGrid, Profile, Track, TrackProfile};
+pub use profile::{CellGrid, Profile, Track, TrackProfile, MAX_LENGTH, MAX_SAMPLES};
 pub use roughness::{NrmmBand, RmsDefinition};

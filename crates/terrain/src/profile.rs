@@ -4,6 +4,37 @@ use numerics::lanes::Lane;
 
 use crate::feature::Feature;
 
+/// The most grid points a built, generated or imported profile may have per track line: 500 km
+/// at the default 0.05 m spacing, about 320 MB per line with the segments. A course longer or
+/// finer than this is a mistake in the input (a stray exponent), not a ride study, and would
+/// otherwise take the memory of the machine.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// m, the longest course: 1000 km, more than a day's driving. Bounds the grids derived from a
+/// course (the NRMM measure resamples at 1 ft) as [`MAX_SAMPLES`] bounds the course's own.
+pub const MAX_LENGTH: f64 = 1e6;
+
+/// `Ok` unless a course of `length` m sampled every `ds` m (both positive) is longer than
+/// [`MAX_LENGTH`] or has more than [`MAX_SAMPLES`] points; the error names `length` or `ds`.
+pub(crate) fn check_grid(length: f64, ds: f64) -> Result<(), crate::TerrainError> {
+    if length > MAX_LENGTH {
+        return Err(crate::TerrainError::Invalid {
+            field: "length".into(),
+            reason: format!("{length:?} m is longer than the {MAX_LENGTH:?} m a course may be"),
+        });
+    }
+    let samples = length / ds + 1.0;
+    if samples > MAX_SAMPLES as f64 {
+        return Err(crate::TerrainError::Invalid {
+            field: "ds".into(),
+            reason: format!(
+                "{ds:?} m over {length:?} m is {samples:.3e} samples, more than {MAX_SAMPLES:.0e}; use a coarser spacing or a shorter course"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Which track line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Track {

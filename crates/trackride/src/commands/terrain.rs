@@ -135,12 +135,6 @@ fn generate(a: GenerateArgs) -> Result<()> {
         ..RandomProfile::new(roughness)
     };
     spec.validate().map_err(|e| flag_error(e, "generate"))?;
-    if length / dx > 5e8 {
-        return Err(usage(format!(
-            "--dx: {} samples is too many; use a coarser --dx",
-            (length / dx).round()
-        )));
-    }
     check_output_path(&a.out, "--out")?;
     if let Some(plot) = &a.plot {
         check_output_path(plot, "--plot")?;
