@@ -71,7 +71,9 @@ impl Drivetrain {
     ) -> f64 {
         let demand =
             horizontal_mass * (v_cmd_dot + SPEED_GAIN * (v_cmd - v_fwd) + POSITION_GAIN * (s_ref - s));
-        demand.clamp(-grip, grip)
+        // max/min, not clamp: a NaN grip (a diverging state) is for the divergence check to
+        // report, where clamp would panic on its bounds
+        demand.max(-grip).min(grip)
     }
 
     /// N·m, the yaw couple of differential thrust on a hull of yaw inertia `yaw_inertia` (kg·m²)

@@ -13,7 +13,7 @@ pub enum VehicleError {
     #[error("invalid event {index} `{field}`: {reason}")]
     InvalidEvent { index: usize, field: String, reason: String },
     /// The integration step is unusable.
-    #[error("invalid time step dt = {dt} s: {reason}")]
+    #[error("invalid time step dt = {dt:?} s: {reason}")]
     InvalidStep { dt: f64, reason: String },
     /// The static equilibrium at the start could not be found.
     #[error("no static equilibrium at the start: {reason}")]

@@ -88,4 +88,4 @@ pub use running_gear::{
     DamperParams, HullWheelParams, RoadWheelStationParams, SprocketParams, StopParams, TensionerParams,
     TrackEnd, TrackParams,
 };
-pub use simulation::{Integrator, Sample, Simulation, StepSettings, WheelSample};
+pub use simulation::{Integrator, Sample, Simulation, StepSettings, WheelSample, MAX_DT, MIN_DT};

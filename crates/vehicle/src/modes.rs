@@ -115,7 +115,7 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
             continue;
         }
         let v = eigenvector(&a, *lambda)
-            .ok_or_else(|| VehicleError::Modes { reason: format!("no eigenvector for λ = {lambda}") })?;
+            .ok_or_else(|| VehicleError::Modes { reason: format!("no eigenvector for λ = {lambda:e}") })?;
         let participation = participation(&v, &weights, n);
         let motion = dominant(&participation);
         if is_real {

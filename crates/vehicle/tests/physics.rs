@@ -405,3 +405,20 @@ fn bad_parameters_name_the_field() {
     .to_string();
     assert!(e.contains("event 0") && e.contains("no gun"), "{e}");
 }
+
+/// A step too short to be useful (a stray exponent: `dt = 1e-300`) is refused up front, before it
+/// makes a run of 1e300 steps; the bounds themselves are accepted.
+#[test]
+fn steps_outside_min_dt_and_max_dt_are_refused() {
+    for dt in [1e-300, 1e-6, MIN_DT * 0.99, MAX_DT * 1.01, 0.0, -1e-3, f64::NAN] {
+        let v = presets::m113();
+        let ground = flat(&v);
+        let e = Simulation::new(v, ground, Manoeuvre::constant(1.0), Vec::new(), dt).unwrap_err();
+        assert!(matches!(e, VehicleError::InvalidStep { .. }), "dt = {dt}: {e}");
+    }
+    for dt in [MIN_DT, MAX_DT] {
+        let v = presets::m113();
+        let ground = flat(&v);
+        assert!(Simulation::new(v, ground, Manoeuvre::constant(1.0), Vec::new(), dt).is_ok(), "dt = {dt}");
+    }
+}

@@ -139,7 +139,9 @@ impl Model {
         let grip = pad.traction_coefficient * normal_sum;
         let traction =
             Drivetrain::traction(self.horizontal_mass, v_cmd_dot, st.v_cmd, v_fwd, st.s_ref, st.s, grip);
-        let side = (-pad.side_slip_damping * v_lat).clamp(-grip, grip);
+        // max/min, not clamp: a NaN grip (a state already blowing up) must reach the divergence
+        // check after the step, where clamp would panic on its bounds
+        let side = (-pad.side_slip_damping * v_lat).max(-grip).min(grip);
         let mut ground = Vector3::new(0.0, 0.0, normal_sum);
         if normal_sum > 0.0 {
             let (f, m) = contacts.tangential(traction, side, ex, ey);

@@ -57,6 +57,14 @@ pub use crate::drivetrain::{HEADING_GAIN, POSITION_GAIN, SPEED_GAIN, YAW_RATE_GA
 pub use sample::{Sample, WheelSample};
 pub use settings::{Integrator, StepSettings};
 
+/// s, the longest step the model takes: above it the wheel-hop modes (≈ 20–30 Hz) are not
+/// resolved.
+pub const MAX_DT: f64 = 5e-3;
+
+/// s, the shortest step the model takes: ten times below the finest step of the step-size study
+/// (docs/step-size-study.md); a shorter one adds no accuracy and only makes a run endless.
+pub const MIN_DT: f64 = 1e-5;
+
 /// A ride simulation: a vehicle driving a manoeuvre over a terrain, stepped at a fixed `dt`.
 ///
 /// Starts in static equilibrium at s = 0 (moving at the speed profile's initial speed). Each
@@ -100,10 +108,18 @@ impl Simulation {
         if !dt.is_finite() || dt <= 0.0 {
             return Err(VehicleError::InvalidStep { dt, reason: "must be positive and finite".into() });
         }
-        if dt > 5e-3 {
+        if dt > MAX_DT {
             return Err(VehicleError::InvalidStep {
                 dt,
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
+            });
+        }
+        if dt < MIN_DT {
+            return Err(VehicleError::InvalidStep {
+                dt,
+                reason: "below 1e-5 s (10 µs) a step resolves nothing more (the step-size study's \
+                         reference is 1e-4 s) and a second of ride takes over 100 000 steps; use 1e-3"
+                    .into(),
             });
         }
         let mut model = Model::new(&vehicle, terrain, manoeuvre, &events, &settings)?;

@@ -344,8 +344,16 @@ pub fn describe_toml_error(name: &str, text: &str, err: &toml::de::Error) -> Str
     let line = text[..start].matches('\n').count() + 1;
     let table = enclosing_table(text, start);
     let line_text = text.lines().nth(line - 1).unwrap_or("");
-    let key =
-        line_text.split_once('=').map(|(k, _)| k.trim()).filter(|k| !k.is_empty() && !k.starts_with('['));
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    // A row of a multi-line array (or a line of a multi-line string) belongs to the key that
+    // opened the value, lines above.
+    let key = match Headers::scan(&text[..line_start]).open_key {
+        Some(open) => Some(open),
+        None => line_text
+            .split_once('=')
+            .map(|(k, _)| k.trim().to_string())
+            .filter(|k| !k.is_empty() && !k.starts_with('[')),
+    };
     let key_part = match key {
         Some(k) if !message.contains(&format!("'{k}'")) => format!(" {k}:"),
         _ => String::new(),
@@ -387,6 +395,8 @@ struct Headers {
     counts: HashMap<String, usize>,
     /// The end is inside a multi-line value (where a `[1, 2]` row is no header).
     in_value: bool,
+    /// The key whose multi-line value the end is inside, as written.
+    open_key: Option<String>,
 }
 
 impl Headers {
@@ -394,6 +404,7 @@ impl Headers {
         let mut current: Option<String> = None;
         let mut counts: HashMap<String, usize> = HashMap::new();
         let mut depth = 0i32;
+        let mut open_key = None;
         for line in before.lines() {
             let l = strip_comment(line).trim();
             if depth > 0 {
@@ -401,8 +412,9 @@ impl Headers {
                 continue;
             }
             if !is_header(l) {
-                if let Some((_, value)) = l.split_once('=') {
+                if let Some((key, value)) = l.split_once('=') {
                     depth = bracket_balance(value).max(0);
+                    open_key = Some(key.trim().to_string());
                 }
             } else if let Some(inner) = l.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
                 let name = header_name(inner);
@@ -413,7 +425,7 @@ impl Headers {
                 current = Some(format!("[{}]", header_name(inner)));
             }
         }
-        Self { current, counts, in_value: depth > 0 }
+        Self { current, counts, in_value: depth > 0, open_key: open_key.filter(|_| depth > 0) }
     }
 }
 

@@ -205,3 +205,28 @@ fn key_lines_follow_arrays_of_tables_dotted_headers_and_multi_line_arrays() {
     assert_eq!(lines.line_of("t"), Some(11));
     assert_eq!(lines.line_of("nothing"), None);
 }
+
+#[test]
+fn a_bad_value_inside_a_multi_line_array_names_its_key_and_line() {
+    let text = "d = 2\n[motion]\nspeed_points = [\n  [0, 10],\n  [1, \"x\"],\n]\nmax = [\n  1,\n]\n";
+    #[derive(Debug, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Motion {
+        speed_points: Vec<[f64; 2]>,
+    }
+    #[derive(Debug, serde::Deserialize)]
+    #[allow(dead_code)]
+    struct File {
+        d: f64,
+        motion: Motion,
+    }
+    let err = toml::from_str::<File>(text).unwrap_err();
+    let message = describe_toml_error("s.toml", text, &err);
+    assert!(message.starts_with("s.toml:5: [motion] speed_points: invalid type"), "{message}");
+    // after the array has closed, a key is its own line's again
+    let text = "d = 2\n[motion]\nspeed_points = [\n  [0, 10],\n]\nextra = 3\n";
+    let err = toml::from_str::<File>(text).unwrap_err();
+    let message = describe_toml_error("s.toml", text, &err);
+    assert!(!message.contains("speed_points"), "{message}");
+}
