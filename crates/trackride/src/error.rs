@@ -24,13 +24,42 @@ pub fn usage(message: impl Into<String>) -> anyhow::Error {
 /// Prints the error on one line to stderr and returns the exit code for it.
 pub fn report(err: &anyhow::Error) -> ExitCode {
     if let Some(usage) = err.downcast_ref::<UsageError>() {
-        eprintln!("error: {usage}");
+        eprintln!("error: {}", one_line(&usage.0));
         return ExitCode::from(2);
     }
     // Context chain on one line: "running scenario: step 1234 at t = 1.234 s: NaN in ...".
     let chain: Vec<String> = err.chain().map(|c| c.to_string()).collect();
-    eprintln!("error: {}", chain.join(": "));
+    eprintln!("error: {}", one_line(&chain.join(": ")));
     ExitCode::from(1)
+}
+
+/// `message` with its control characters escaped (`\n`, `\r`, `\t`, `\u{1b}`): messages quote
+/// what the user wrote (a preset name, a cell), which may hold a line break, and the error must
+/// stay one line.
+pub fn one_line(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    for c in message.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quoted_line_break_stays_on_the_line() {
+        assert_eq!(
+            one_line("unknown preset 'multi\nline'\r\t\u{0}"),
+            "unknown preset 'multi\\nline'\\r\\t\\u{0}"
+        );
+        assert_eq!(one_line("plain: 1.5 m/s² ok"), "plain: 1.5 m/s² ok");
+    }
 }
 
 /// A clap parse error as one line (clap's own rendering spans several), exit code 2.

@@ -49,7 +49,12 @@ pub fn run(args: Args) -> Result<()> {
             return Err(crate::error::usage("modes: give --vehicle PRESET or --vehicle-file FILE, not both"))
         }
     };
-    let modes = analyse(&label, &params, speed_kmh)?;
+    let modes = analyse(&label, &params, speed_kmh).map_err(|e| match &args.vehicle_file {
+        // the values of a vehicle file that passed its checks but leave no modes (a stiffness
+        // of 1e308) are bad input; a preset that fails is a defect of ours (exit 1)
+        Some(_) => crate::error::usage(format!("{e}; check the vehicle file's values")),
+        None => e,
+    })?;
     if args.json {
         let modes: Vec<Value> = modes.iter().map(mode_json).collect();
         crate::output::print_json(&json!({ "modes": modes }))?;
