@@ -251,6 +251,14 @@ pub const DEFAULT_SPACING: f64 = 0.05;
 pub const DEFAULT_DITCH_WALL_SLOPE: f64 = 2.0;
 /// m, course length beyond the distance the run covers.
 pub const COURSE_MARGIN: f64 = 50.0;
+/// s, the longest run: a day. Longer exposures are the daily figures' (`[comfort]
+/// daily_exposure_h`), not a longer record; a bigger `duration` is a mistake (a stray exponent).
+pub const MAX_DURATION: f64 = 86_400.0;
+/// Rows of timeseries.csv a run may write: a day at about 115 Hz, an hour at 2.5 kHz, some 4 GB
+/// of CSV; the comfort record holds them all in memory.
+pub const MAX_ROWS: f64 = 1e7;
+/// km/h, the highest commanded speed: well above any tracked vehicle's top speed (about 70-80).
+pub const MAX_SPEED_KMH: f64 = 150.0;
 
 /// `[[events]]`: a shot or a blast at a time.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -383,6 +391,7 @@ impl Scenario {
         self.validate_vehicle()?;
         self.validate_terrain()?;
         self.validate_motion()?;
+        self.validate_course()?;
         for (i, event) in self.events.iter().enumerate() {
             validate_event(i, event, self.duration)?;
         }
@@ -409,6 +418,26 @@ impl Scenario {
                 self.dt
             )
             .into());
+        }
+        if self.dt < vehicle::MIN_DT {
+            return Err(Invalid::at(
+                "dt",
+                format!(
+                    "dt: {} s is below {} s, the shortest step the ride model takes; use 0.001 s",
+                    short(self.dt),
+                    short(vehicle::MIN_DT)
+                ),
+            ));
+        }
+        if self.duration > MAX_DURATION {
+            return Err(Invalid::at(
+                "duration",
+                format!(
+                    "duration: {} s is more than a day ({MAX_DURATION} s); for a longer exposure set \
+                     [comfort] daily_exposure_h",
+                    short(self.duration)
+                ),
+            ));
         }
         if self.duration / self.dt < 1.0 - INTEGER_TOLERANCE {
             return Err(Invalid::at(
@@ -449,6 +478,19 @@ impl Scenario {
                 )
                 .into());
             }
+        }
+        let rate = self.output_rate.unwrap_or(1.0 / self.dt);
+        let rows = self.duration * rate + 1.0;
+        if rows > MAX_ROWS {
+            return Err(Invalid::at(
+                "output_rate",
+                format!(
+                    "output_rate: {} Hz over duration = {} s is {rows:.3e} rows, more than {MAX_ROWS:.0e}; \
+                     give a lower output_rate",
+                    short(rate),
+                    short(self.duration)
+                ),
+            ));
         }
         Ok(())
     }
@@ -554,13 +596,19 @@ impl Scenario {
         Ok(())
     }
 
-    fn validate_motion(&self) -> std::result::Result<(), String> {
+    fn validate_motion(&self) -> std::result::Result<(), Invalid> {
         let m = &self.motion;
         if m.speed_kmh.is_some() && m.speed_points.is_some() {
-            return Err("[motion]: give speed_kmh or speed_points, not both".to_string());
+            return Err("[motion]: give speed_kmh or speed_points, not both".to_string().into());
         }
         if let Some(v) = m.speed_kmh {
             non_negative("[motion] speed_kmh", v)?;
+            if v > MAX_SPEED_KMH {
+                return Err(Invalid::at(
+                    "motion.speed_kmh",
+                    format!("[motion] speed_kmh: {} km/h is above {MAX_SPEED_KMH} km/h", short(v)),
+                ));
+            }
         }
         if let Some(points) = &m.speed_points {
             increasing_points("[motion] speed_points", points, "t")?;
@@ -570,13 +618,25 @@ impl Scenario {
                         "[motion] speed_points: point {} has a negative speed {} km/h",
                         i + 1,
                         p[1]
-                    ));
+                    )
+                    .into());
                 }
                 if p[0] < 0.0 {
                     return Err(format!(
                         "[motion] speed_points: point {} has a negative time {} s",
                         i + 1,
                         p[0]
+                    )
+                    .into());
+                }
+                if p[1] > MAX_SPEED_KMH {
+                    return Err(Invalid::at(
+                        "motion.speed_points",
+                        format!(
+                            "[motion] speed_points: point {} has a speed of {} km/h, above {MAX_SPEED_KMH} km/h",
+                            i + 1,
+                            short(p[1])
+                        ),
                     ));
                 }
             }
@@ -589,6 +649,65 @@ impl Scenario {
         }
         if let Some(points) = &m.curvature {
             increasing_points("[motion] curvature", points, "s")?;
+        }
+        Ok(())
+    }
+
+    /// The course the run builds fits [`terrain::MAX_LENGTH`] and [`terrain::MAX_SAMPLES`]: the
+    /// error names the key that makes it too long (`[terrain] length`, an obstacle's `at`, or
+    /// `duration` when the length is the distance covered) or too fine (`[terrain] spacing`), so
+    /// `--check` refuses it instead of building a course of terabytes. Call after the terrain and
+    /// motion checks. A `file` course is bounded when it is read.
+    fn validate_course(&self) -> std::result::Result<(), Invalid> {
+        let t = &self.terrain;
+        let longest = terrain::MAX_LENGTH;
+        let far = t.obstacles.iter().enumerate().max_by(|a, b| a.1.at.total_cmp(&b.1.at));
+        let obstacle_end = far.map_or(0.0, |(_, o)| o.at);
+        if let Some((i, o)) = far.filter(|_| obstacle_end + COURSE_MARGIN > longest) {
+            return Err(format!(
+                "[[terrain.obstacles]] #{} ({}) at: {} m is beyond the longest course, {} m",
+                i + 1,
+                o.kind,
+                short(o.at),
+                short(longest - COURSE_MARGIN)
+            )
+            .into());
+        }
+        if t.kind == "file" {
+            return Ok(());
+        }
+        let covered = self.distance_bound() + COURSE_MARGIN;
+        let (length, key, what) = match t.length {
+            Some(length) => (length, "terrain.length", format!("[terrain] length: {} m", short(length))),
+            None => (
+                covered.max(obstacle_end + COURSE_MARGIN),
+                "duration",
+                format!(
+                    "duration: {} s at up to {} km/h needs a course of {} m",
+                    short(self.duration),
+                    // km/h as written, not the m/s round trip's 120.00000000000001
+                    short((self.motion.top_speed() * 3.6 * 1e9).round() / 1e9),
+                    short(covered)
+                ),
+            ),
+        };
+        if length > longest {
+            return Err(Invalid::at(key, format!("{what}, longer than the longest course, {longest} m")));
+        }
+        let spacing = t.spacing.unwrap_or(DEFAULT_SPACING);
+        let samples = length / spacing + 1.0;
+        if samples > terrain::MAX_SAMPLES as f64 {
+            let key = if t.spacing.is_some() { "terrain.spacing" } else { key };
+            return Err(Invalid::at(
+                key,
+                format!(
+                    "[terrain] spacing: {} m over a course of {} m is {samples:.3e} samples per track, more \
+                     than {:.0e}; use a coarser spacing or a shorter course",
+                    short(spacing),
+                    short(length),
+                    terrain::MAX_SAMPLES as f64
+                ),
+            ));
         }
         Ok(())
     }
@@ -892,6 +1011,44 @@ mod tests {
         // A row of a multi-line array is no header.
         let text = format!("{MINIMAL}[motion]\nspeed_points = [\n  [0, 10],\n  [1, 20]\n]\nspeed_kph = 3\n");
         assert!(load(&text).unwrap_err().starts_with("s.toml:9: [motion] unknown key 'speed_kph'"));
+    }
+
+    #[test]
+    fn steps_rows_speeds_and_courses_are_bounded_naming_the_key_and_line() {
+        let err = load("duration = 2\ndt = 1e-300\n[vehicle]\npreset = \"mbt\"\n").unwrap_err();
+        assert!(err.starts_with("s.toml:2: dt: 1e-300 s is below 1e-5 s"), "{err}");
+        let err = load("duration = 1e9\n[vehicle]\npreset = \"mbt\"\n").unwrap_err();
+        assert!(err.starts_with("s.toml:1: duration: 1000000000 s is more than a day"), "{err}");
+        let err = load("duration = 86400\n[vehicle]\npreset = \"mbt\"\n").unwrap_err();
+        assert!(
+            err.starts_with("s.toml: output_rate: 1000 Hz over duration = 86400 s is 8.640e7 rows"),
+            "{err}"
+        );
+        let err = load(&format!("{MINIMAL}[motion]\nspeed_kmh = 1e308\n")).unwrap_err();
+        assert!(err.starts_with("s.toml:5: [motion] speed_kmh: 1e308 km/h is above 150 km/h"), "{err}");
+        let err =
+            load(&format!("{MINIMAL}[motion]\nspeed_points = [\n  [0, 10],\n  [1, 1e9],\n]\n")).unwrap_err();
+        assert!(
+            err.starts_with("s.toml:5: [motion] speed_points: point 2 has a speed of 1000000000 km/h"),
+            "{err}"
+        );
+        let err = load(&format!("{MINIMAL}[terrain]\nlength = 1e308\n")).unwrap_err();
+        assert!(
+            err.starts_with("s.toml:5: [terrain] length: 1e308 m, longer than the longest course"),
+            "{err}"
+        );
+        let err = load(&format!("{MINIMAL}[terrain]\nspacing = 1e-6\n")).unwrap_err();
+        assert!(err.starts_with("s.toml:5: [terrain] spacing: 1e-6 m over a course of"), "{err}");
+        let err = load(
+            "duration = 36000\noutput_rate = 10\n[vehicle]\npreset = \"mbt\"\n[motion]\nspeed_kmh = 120\n",
+        )
+        .unwrap_err();
+        assert!(err.starts_with("s.toml:1: duration: 36000 s at up to 120 km/h needs a course of"), "{err}");
+        let err = load(&format!("{MINIMAL}[[terrain.obstacles]]\ntype = \"step\"\nat = 1e300\nheight = 1\n"))
+            .unwrap_err();
+        assert!(err.starts_with("s.toml: [[terrain.obstacles]] #1 (step) at: 1e300 m is beyond"), "{err}");
+        // the bounds themselves are fine
+        assert!(load("duration = 2\ndt = 1e-5\noutput_rate = 100\n[vehicle]\npreset = \"mbt\"\n[motion]\nspeed_kmh = 150\n").is_ok());
     }
 
     #[test]

@@ -11,6 +11,9 @@
 use crate::error::{require_positive, TerrainError};
 use crate::profile::{Profile, TrackProfile, MAX_LENGTH, MAX_SAMPLES};
 
+/// m, the largest elevation (either sign) a course may have: more than any ground on Earth.
+pub const MAX_ELEVATION: f64 = 1e4;
+
 /// Parses a course. `gauge` (m) is the lateral distance of the track lines. Errors carry the
 /// 1-based line number (the header is line 1 when the file starts with it).
 ///
@@ -67,14 +70,21 @@ pub fn parse_csv(text: &str, gauge: f64) -> Result<Profile, TerrainError> {
             let value: f64 = cells[col].parse().map_err(|_| {
                 TerrainError::csv(line, format!("column '{}': '{}' is not a number", names[col], cells[col]))
             })?;
-            if value.is_finite() {
-                Ok(value)
-            } else {
-                Err(TerrainError::csv(
+            if !value.is_finite() {
+                return Err(TerrainError::csv(
                     line,
                     format!("column '{}': '{}' is not finite", names[col], cells[col]),
-                ))
+                ));
             }
+            // s is bounded by the course length below; an elevation beyond ±10 km is no ground
+            // (a stray exponent) and would overflow every measure of the course to inf
+            if col != s_col && value.abs() > MAX_ELEVATION {
+                return Err(TerrainError::csv(
+                    line,
+                    format!("column '{}': {value:?} m is beyond ±{MAX_ELEVATION:?} m", names[col]),
+                ));
+            }
+            Ok(value)
         };
         let position = cell(s_col)?;
         if let Some(&previous) = s.last() {
@@ -211,6 +221,7 @@ mod tests {
         assert!(e.starts_with("line 5: s = 10000000.0 m is more than 1000000.0 m"), "{e}");
         let e = err("s,z\n0,0\n0.000001,0\n1e3,0\n");
         assert!(e.starts_with("line 3: a step of 1e-6 m in uneven rows"), "{e}");
+        assert_eq!(err("s,z\n0,0\n1,1e308\n"), "line 3: column 'z': 1e308 m is beyond ±10000.0 m");
         // an even course of tiny steps is kept as it is
         assert_eq!(parse_csv("s,z\n0,0\n1e-300,0\n2e-300,0\n", 2.0).unwrap().left.samples().len(), 3);
     }

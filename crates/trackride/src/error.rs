@@ -28,7 +28,7 @@ pub fn report(err: &anyhow::Error) -> ExitCode {
         return ExitCode::from(2);
     }
     if let Some(scenario::Error::Invalid(message)) = err.downcast_ref::<scenario::Error>() {
-        eprintln!("error: {message}");
+        eprintln!("error: {}", one_line(message));
         return ExitCode::from(2);
     }
     // Context chain on one line: "running scenario: step 1234 at t = 1.234 s: NaN in ...".

@@ -196,6 +196,10 @@ fn finite_extent(values: impl Iterator<Item = f64>, positive_only: bool) -> Opti
 fn padded(range: (f64, f64), log: bool) -> (f64, f64) {
     let (lo, hi) = range;
     if log {
+        // A finite but absurd range (a PSD of 1e300) must stay drawable: plotters lists every
+        // decade's ticks, and an infinite end never ends that list. Keep the top 60 decades.
+        let hi = hi.clamp(1e-290, 1e290);
+        let lo = lo.clamp(hi * 1e-60, hi);
         if hi <= lo {
             (lo / 10.0, hi * 10.0)
         } else {
@@ -352,6 +356,15 @@ mod tests {
             }
         }
         assert_eq!(envelope.finish(), expected);
+    }
+
+    #[test]
+    fn a_log_axis_of_absurd_values_stays_finite_and_short() {
+        for range in [(1e308, 1e308), (1e-300, 1e300), (5e-324, 1.0)] {
+            let (lo, hi) = padded(range, true);
+            assert!(lo > 0.0 && hi.is_finite() && hi / lo <= 1e61, "{range:?}: {lo} {hi}");
+        }
+        assert_eq!(padded((0.1, 10.0), true), (0.1, 10.0));
     }
 
     #[test]

@@ -228,5 +228,5 @@ fn a_bad_value_inside_a_multi_line_array_names_its_key_and_line() {
     let text = "d = 2\n[motion]\nspeed_points = [\n  [0, 10],\n]\nextra = 3\n";
     let err = toml::from_str::<File>(text).unwrap_err();
     let message = describe_toml_error("s.toml", text, &err);
-    assert!(!message.contains("speed_points"), "{message}");
+    assert!(message.starts_with("s.toml:6: [motion] unknown key 'extra'"), "{message}");
 }
