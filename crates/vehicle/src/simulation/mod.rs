@@ -55,15 +55,7 @@ pub(crate) use state::{Rates, State};
 
 pub use crate::drivetrain::{HEADING_GAIN, POSITION_GAIN, SPEED_GAIN, YAW_RATE_GAIN};
 pub use sample::{Sample, WheelSample};
-pub use settings::{Integrator, StepSettings};
-
-/// s, the longest step the model takes: above it the wheel-hop modes (≈ 20–30 Hz) are not
-/// resolved.
-pub const MAX_DT: f64 = 5e-3;
-
-/// s, the shortest step the model takes: ten times below the finest step of the step-size study
-/// (docs/step-size-study.md); a shorter one adds no accuracy and only makes a run endless.
-pub const MIN_DT: f64 = 1e-5;
+pub use settings::{Integrator, StepSettings, MAX_STEP, MIN_STEP};
 
 /// A ride simulation: a vehicle driving a manoeuvre over a terrain, stepped at a fixed `dt`.
 ///
@@ -108,13 +100,13 @@ impl Simulation {
         if !dt.is_finite() || dt <= 0.0 {
             return Err(VehicleError::InvalidStep { dt, reason: "must be positive and finite".into() });
         }
-        if dt > MAX_DT {
+        if dt > settings::MAX_STEP {
             return Err(VehicleError::InvalidStep {
                 dt,
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
             });
         }
-        if dt < MIN_DT {
+        if dt < settings::MIN_STEP {
             return Err(VehicleError::InvalidStep {
                 dt,
                 reason: "below 1e-5 s (10 µs) a step resolves nothing more (the step-size study's \
