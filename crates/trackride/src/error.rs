@@ -52,19 +52,6 @@ pub fn one_line(message: &str) -> String {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_quoted_line_break_stays_on_the_line() {
-        assert_eq!(
-            one_line("unknown preset 'multi\nline'\r\t\u{0}"),
-            "unknown preset 'multi\\nline'\\r\\t\\u{0}"
-        );
-        assert_eq!(one_line("plain: 1.5 m/s² ok"), "plain: 1.5 m/s² ok");
-    }
-}
 
 /// A clap parse error as one line (clap's own rendering spans several), exit code 2.
 pub fn report_clap(err: &clap::Error) -> ExitCode {
@@ -77,4 +64,18 @@ pub fn report_clap(err: &clap::Error) -> ExitCode {
         None => eprintln!("error: {first}"),
     }
     ExitCode::from(2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quoted_line_break_stays_on_the_line() {
+        assert_eq!(
+            one_line("unknown preset 'multi\nline'\r\t\u{0}"),
+            "unknown preset 'multi\\nline'\\r\\t\\u{0}"
+        );
+        assert_eq!(one_line("plain: 1.5 m/s² ok"), "plain: 1.5 m/s² ok");
+    }
 }
