@@ -52,7 +52,6 @@ pub fn one_line(message: &str) -> String {
     out
 }
 
-
 /// A clap parse error as one line (clap's own rendering spans several), exit code 2.
 pub fn report_clap(err: &clap::Error) -> ExitCode {
     let rendered = err.render().to_string();
