@@ -48,7 +48,7 @@ const COURSE_SCENARIOS: &[&str] = &[
 ];
 
 proptest! {
-    #![proptest_config(config(64))]
+    #![proptest_config(config(192))]
 
     #[test]
     fn mutated_terrain_courses_are_checked_or_refused(
@@ -95,7 +95,7 @@ fn seat_record() -> &'static [u8] {
 }
 
 proptest! {
-    #![proptest_config(config(64))]
+    #![proptest_config(config(192))]
 
     #[test]
     fn mutated_seat_records_are_evaluated_or_refused(
@@ -155,7 +155,7 @@ fn run_dir(dir: &Path, timeseries: &[u8]) -> PathBuf {
 }
 
 proptest! {
-    #![proptest_config(config(40))]
+    #![proptest_config(config(96))]
 
     #[test]
     fn mutated_timeseries_are_cued_and_viewed_or_refused(muts in mutations(csv_mutation())) {

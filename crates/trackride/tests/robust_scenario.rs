@@ -72,7 +72,7 @@ const TINY: &[(&str, &str)] = &[
 const RUN_STEPS: u64 = 2_000;
 
 proptest! {
-    #![proptest_config(config(96))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn mutated_examples_are_checked_or_refused_in_one_line(

@@ -40,7 +40,7 @@ fn write_case(dir: &Path, spec: &[u8]) {
 }
 
 proptest! {
-    #![proptest_config(config(64))]
+    #![proptest_config(config(160))]
 
     #[test]
     fn mutated_sweep_specs_run_or_are_refused_in_one_line(

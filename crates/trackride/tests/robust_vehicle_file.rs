@@ -42,7 +42,7 @@ fn write_case(dir: &Path, vehicle: &[u8]) {
 }
 
 proptest! {
-    #![proptest_config(config(80))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn mutated_vehicle_files_run_or_are_refused_in_one_line(
