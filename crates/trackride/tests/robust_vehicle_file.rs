@@ -110,3 +110,19 @@ fn regressions_found_by_the_suite_end_in_one_line() {
     let v = verdict(&out, false, "damping 1e308").unwrap();
     assert!(matches!(v, Verdict::Ran | Verdict::Refused(_)), "{v:?}");
 }
+
+/// Open defect the suite found: a station's `arm_mass = 1e9` passes the vehicle file's checks
+/// and `modes --vehicle-file` then runs for ever (the eigen solver on a matrix spanning 1e9 kg
+/// and 100 kg). Needs a bound on the part masses (or an iteration cap in vehicle::modes).
+#[test]
+#[ignore = "open defect: modes hangs on arm_mass = 1e9"]
+fn modes_of_an_arm_of_1e9_kg_ends() {
+    let base = String::from_utf8(shown()[0].1.clone()).unwrap();
+    let at = base.find("arm_mass = ").unwrap();
+    let end = at + base[at..].find('\n').unwrap();
+    let text = format!("{}arm_mass = 1e9{}", &base[..at], &base[end..]);
+    let dir = tempfile::tempdir().unwrap();
+    write_case(dir.path(), text.as_bytes());
+    let out = trackride(dir.path(), &["modes", "--vehicle-file", "v.toml"], "arm_mass 1e9").unwrap();
+    verdict(&out, false, "arm_mass 1e9").unwrap();
+}
