@@ -117,8 +117,9 @@ fn regressions_found_by_the_suite_end_in_one_line() {
 #[test]
 #[ignore = "open defect: modes hangs on arm_mass = 1e9"]
 fn modes_of_an_arm_of_1e9_kg_ends() {
+    // the mbt's fourth station
     let base = String::from_utf8(shown()[0].1.clone()).unwrap();
-    let at = base.find("arm_mass = ").unwrap();
+    let at = base.match_indices("arm_mass = ").nth(3).unwrap().0;
     let end = at + base[at..].find('\n').unwrap();
     let text = format!("{}arm_mass = 1e9{}", &base[..at], &base[end..]);
     let dir = tempfile::tempdir().unwrap();
