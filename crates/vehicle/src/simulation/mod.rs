@@ -55,7 +55,7 @@ pub(crate) use state::{Rates, State};
 
 pub use crate::drivetrain::{HEADING_GAIN, POSITION_GAIN, SPEED_GAIN, YAW_RATE_GAIN};
 pub use sample::{Sample, WheelSample};
-pub use settings::{Integrator, StepSettings, MAX_STEP};
+pub use settings::{Integrator, StepSettings, MAX_STEP, MIN_STEP};
 
 /// A ride simulation: a vehicle driving a manoeuvre over a terrain, stepped at a fixed `dt`.
 ///
@@ -104,6 +104,14 @@ impl Simulation {
             return Err(VehicleError::InvalidStep {
                 dt,
                 reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
+            });
+        }
+        if dt < settings::MIN_STEP {
+            return Err(VehicleError::InvalidStep {
+                dt,
+                reason: "below 1e-5 s (10 µs) a step resolves nothing more (the step-size study's \
+                         reference is 1e-4 s) and a second of ride takes over 100 000 steps; use 1e-3"
+                    .into(),
             });
         }
         let mut model = Model::new(&vehicle, terrain, manoeuvre, &events, &settings)?;

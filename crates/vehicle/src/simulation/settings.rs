@@ -5,6 +5,10 @@
 /// resolved.
 pub const MAX_STEP: f64 = 5e-3;
 
+/// s, the smallest time step the model takes: ten times below the finest step of the step-size
+/// study (docs/step-size-study.md); a shorter one adds no accuracy and only makes a run endless.
+pub const MIN_STEP: f64 = 1e-5;
+
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
