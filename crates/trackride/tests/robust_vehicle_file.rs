@@ -111,11 +111,9 @@ fn regressions_found_by_the_suite_end_in_one_line() {
     assert!(matches!(v, Verdict::Ran | Verdict::Refused(_)), "{v:?}");
 }
 
-/// Open defect the suite found: a station's `arm_mass = 1e9` passes the vehicle file's checks
-/// and `modes --vehicle-file` then runs for ever (the eigen solver on a matrix spanning 1e9 kg
-/// and 100 kg). Needs a bound on the part masses (or an iteration cap in vehicle::modes).
+/// A station's `arm_mass = 1e9` passes the vehicle file's checks; the eigen solver on a matrix
+/// spanning 1e9 kg and 100 kg does not converge, and `modes` must say so rather than run for ever.
 #[test]
-#[ignore = "open defect: modes hangs on arm_mass = 1e9"]
 fn modes_of_an_arm_of_1e9_kg_ends() {
     // the mbt's fourth station
     let base = String::from_utf8(shown()[0].1.clone()).unwrap();

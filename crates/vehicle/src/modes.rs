@@ -78,6 +78,9 @@ pub struct Mode {
 }
 
 /// Modes of `vehicle` on flat ground at `speed_mps`, sorted by natural frequency.
+/// QR sweeps the eigenvalue solver may take: a few per eigenvalue converge a well-scaled matrix.
+const SCHUR_SWEEPS: usize = 100_000;
+
 pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, VehicleError> {
     if !speed_mps.is_finite() || speed_mps < 0.0 {
         return Err(VehicleError::InvalidManoeuvre {
@@ -92,7 +95,16 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     let a = jacobian(&sim);
     let n = sim.wheel_count();
     let dofs = 7 + n; // x y z φx φy φz, wheels, s
-    let eigenvalues = a.complex_eigenvalues();
+    // nalgebra's plain `complex_eigenvalues` iterates until the Schur form converges, which for
+    // parts of wildly different scale (an arm of 1e9 kg on an 11 t hull) is never: cap the sweeps
+    let eigenvalues = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_SWEEPS)
+        .ok_or_else(|| VehicleError::Modes {
+            reason: format!(
+                "the eigenvalues did not converge in {SCHUR_SWEEPS} QR sweeps: are the masses and \
+                 stiffnesses of the parts in scale with the hull's?"
+            ),
+        })?
+        .complex_eigenvalues();
     let scale = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
     let model = sim.model();
     let mut weights = vec![0.0; dofs];
