@@ -7,5 +7,6 @@
 //! `run`, the Python package).
 
 pub mod error;
+pub mod reports;
 
 pub use error::{Error, Result};

@@ -27,6 +27,10 @@ pub fn report(err: &anyhow::Error) -> ExitCode {
         eprintln!("error: {usage}");
         return ExitCode::from(2);
     }
+    if let Some(scenario::Error::Invalid(message)) = err.downcast_ref::<scenario::Error>() {
+        eprintln!("error: {message}");
+        return ExitCode::from(2);
+    }
     // Context chain on one line: "running scenario: step 1234 at t = 1.234 s: NaN in ...".
     let chain: Vec<String> = err.chain().map(|c| c.to_string()).collect();
     eprintln!("error: {}", chain.join(": "));

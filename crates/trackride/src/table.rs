@@ -101,23 +101,7 @@ impl Table {
     /// uniform to 1e-6 relative.
     pub fn sample_rate(&self, name: &str, time_column: &str) -> Result<f64> {
         let t = self.column(name, time_column)?;
-        if t.len() < 2 {
-            return Err(usage(format!("{name}: fewer than two rows")));
-        }
-        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-        if dt <= 0.0 {
-            return Err(usage(format!("{name}: column '{time_column}' is not increasing")));
-        }
-        for (i, pair) in t.windows(2).enumerate() {
-            if ((pair[1] - pair[0]) - dt).abs() > 1e-6 * dt.max(1e-9) + 1e-9 {
-                return Err(usage(format!(
-                    "{name}: row {}: '{time_column}' is not evenly spaced (step {} s, expected {dt} s)",
-                    i + 2,
-                    pair[1] - pair[0]
-                )));
-            }
-        }
-        Ok(1.0 / dt)
+        Ok(scenario::reports::sample_rate(name, time_column, t)?)
     }
 }
 

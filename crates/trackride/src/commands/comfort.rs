@@ -10,7 +10,8 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use human_load::{about_rest, evaluate, AxisMetrics, ComfortReport, Evaluation, Posture, SeatSignals};
+use human_load::{AxisMetrics, ComfortReport, Posture};
+use scenario::reports::{self, ComfortOptions, SeatRecord};
 
 use crate::args;
 use crate::error::usage;
@@ -47,15 +48,9 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let posture = match args.posture.as_str() {
-        "seated" => Posture::Seated,
-        "standing" => Posture::Standing,
-        other => return Err(usage(format!("--posture: '{other}' is not one of seated, standing"))),
-    };
+    let posture = reports::posture("--posture", &args.posture)?;
     let exposure_h = args::positive("--exposure-h", &args.exposure_h)?;
-    if exposure_h > 24.0 {
-        return Err(usage(format!("--exposure-h: {exposure_h} h is more than a day")));
-    }
+    let exposure_h = reports::exposure_h("--exposure-h", exposure_h)?;
     let names: Vec<&str> = args.columns.split(',').map(str::trim).collect();
     if !(names.len() == 3 || names.len() == 6) || names.iter().any(|n| n.is_empty()) {
         return Err(usage(format!(
@@ -73,38 +68,19 @@ pub fn run(args: Args) -> Result<()> {
         None if table.has("t") => table.sample_rate(&name, "t")?,
         None => return Err(usage(format!("--rate: not given and {name} has no time column 't'"))),
     };
-    if rate < 200.0 {
-        return Err(usage(format!("--rate: {rate} Hz is below the 200 Hz the ISO 2631 weightings need")));
-    }
+    let rate = reports::rate("--rate", rate)?;
     let columns: Vec<&[f64]> = names.iter().map(|c| table.column(&name, c)).collect::<Result<_>>()?;
-    if table.rows() < 2 {
-        return Err(usage(format!("{name}: fewer than two rows")));
-    }
-    // The static offset is in the accelerations (gravity in a specific-force record); the angular
-    // velocities are evaluated as given, as `trackride run` does.
-    let accelerations: [Vec<f64>; 3];
-    let [ax, ay, az]: [&[f64]; 3] = if args.subtract_first_sample {
-        accelerations = std::array::from_fn(|i| about_rest(columns[i]));
-        std::array::from_fn(|i| accelerations[i].as_slice())
-    } else {
-        [columns[0], columns[1], columns[2]]
-    };
-    let signals = SeatSignals {
+    let record = SeatRecord {
+        name: &name,
         rate_hz: rate,
-        ax,
-        ay,
-        az,
-        wx: columns.get(3).copied(),
-        wy: columns.get(4).copied(),
-        wz: columns.get(5).copied(),
+        accelerations: [columns[0], columns[1], columns[2]],
+        angular_velocities: (columns.len() == 6).then(|| [columns[3], columns[4], columns[5]]),
     };
-    let evaluation = Evaluation { posture, exposure_s: exposure_h * 3600.0 };
-    let report = evaluate(&signals, &evaluation).map_err(|e| usage(format!("{name}: {e}")))?;
-
+    let options = ComfortOptions { posture, exposure_h, subtract_first_sample: args.subtract_first_sample };
     if args.json {
-        crate::output::print_json(&report)?;
+        crate::output::print_json(&reports::comfort_json(&record, &options)?)?;
     } else {
-        print!("{}", render_table(&report));
+        print!("{}", render_table(&reports::comfort(&record, &options)?));
     }
     Ok(())
 }

@@ -5,7 +5,6 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use serde_json::{json, Value};
 use vehicle::Mode;
 
 use crate::args;
@@ -27,19 +26,6 @@ pub struct Args {
     pub json: bool,
 }
 
-/// One mode as an element of `{"modes": [...]}` (issue #4 fixes these keys): the participation
-/// shares are left out, and a non-oscillating mode has `null` damped frequency and decrements.
-fn mode_json(m: &Mode) -> Value {
-    json!({
-        "motion": m.motion.as_str(),
-        "natural_frequency_hz": m.natural_frequency_hz,
-        "damped_frequency_hz": m.damped_frequency_hz,
-        "damping_ratio": m.damping_ratio,
-        "decrement": m.decrement,
-        "log_decrement": m.log_decrement,
-    })
-}
-
 pub fn run(args: Args) -> Result<()> {
     let speed_kmh = args::non_negative("--speed", &args.speed)?;
     let (label, params) = match (&args.vehicle, &args.vehicle_file) {
@@ -51,8 +37,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     let modes = analyse(&label, &params, speed_kmh)?;
     if args.json {
-        let modes: Vec<Value> = modes.iter().map(mode_json).collect();
-        crate::output::print_json(&json!({ "modes": modes }))?;
+        crate::output::print_json(&scenario::reports::modes_json(&modes))?;
     } else {
         print!("{}", table(&label, speed_kmh, &modes));
     }
@@ -89,6 +74,5 @@ fn table_row(number: usize, m: &Mode) -> String {
 
 /// The modes of a vehicle (called `label` in messages) at `speed_kmh`.
 pub fn analyse(label: &str, params: &vehicle::VehicleParams, speed_kmh: f64) -> Result<Vec<Mode>> {
-    vehicle::modes::analyse(params, speed_kmh / 3.6)
-        .map_err(|e| anyhow::anyhow!("modal analysis of '{label}': {e}"))
+    Ok(scenario::reports::modes(label, params, speed_kmh)?)
 }
