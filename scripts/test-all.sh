@@ -41,6 +41,8 @@ if compgen -G "tests/python/test_*.py" >/dev/null; then
   ensure_venv
   echo "== cargo build --release (the binary the Python tests drive)"
   cargo build --release -p trackride
+  echo "== pip install ./python (the trackride Python package, README's instruction)"
+  "$venv/bin/python" -m pip install --quiet ./python
   echo "== pytest tests/python"
   TRACKRIDE_BIN="$PWD/target/release/trackride" "$venv/bin/python" -m pytest -q tests/python
 fi

@@ -1,0 +1,223 @@
+//! `trackride._trackride`, the native half of the `trackride` Python package (python/trackride
+//! holds the Python half: the public functions, their docstrings, the result classes and stubs).
+//!
+//! Thin on purpose: it converts arguments and results between Python and the scenario crate,
+//! releases the GIL while the model runs, and turns [`scenario::Error`] into Python exceptions
+//! carrying the CLI's one-line message. Everything else (loading, checking, stepping, reports) is
+//! the scenario crate's, so Python gets the same numbers as `trackride`.
+
+use std::path::PathBuf;
+
+use numpy::PyReadonlyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use scenario::reports::{self, ComfortOptions, SeatRecord};
+use serde_json::Value;
+
+pyo3::create_exception!(
+    trackride,
+    ScenarioError,
+    PyValueError,
+    "Bad input: a scenario, sweep spec, vehicle or signal that is refused (the CLI's exit code 2). The message is the CLI's one line, naming the file line and key."
+);
+pyo3::create_exception!(
+    trackride,
+    RunError,
+    PyRuntimeError,
+    "A run that failed while stepping (divergence, non-finite output; the CLI's exit code 1)."
+);
+
+/// The Python exception for a scenario-crate error.
+fn py_err(err: scenario::Error) -> PyErr {
+    match err {
+        scenario::Error::Invalid(message) => ScenarioError::new_err(message),
+        scenario::Error::Failed(message) => RunError::new_err(message),
+    }
+}
+
+/// A JSON value as plain Python objects: dict, list, str, int, float, bool, None.
+fn json_to_py<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        Value::Number(n) if n.is_f64() => PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN)).into_any(),
+        Value::Number(n) => match (n.as_i64(), n.as_u64()) {
+            (Some(i), _) => i.into_pyobject(py)?.into_any(),
+            (None, Some(u)) => u.into_pyobject(py)?.into_any(),
+            _ => PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN)).into_any(),
+        },
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(json_to_py(py, item)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (key, item) in map {
+                dict.set_item(key, json_to_py(py, item)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// A Python value as TOML: dicts are tables, lists and tuples arrays; `path` (the key path so
+/// far) names the value in errors.
+fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
+    let at = |what: &str| {
+        let key = if path.is_empty() { "scenario" } else { path };
+        ScenarioError::new_err(format!("<dict>: {key}: {what}"))
+    };
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(value.extract()?));
+    }
+    if value.is_instance_of::<PyInt>() {
+        let i: i64 = value.extract().map_err(|_| at("integer out of range"))?;
+        return Ok(toml::Value::Integer(i));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(value.extract()?));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(value.extract()?));
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (key, item) in dict.iter() {
+            let key: String = key.extract().map_err(|_| {
+                at(&format!(
+                    "key {} is not a string",
+                    key.repr().map_or_else(|_| "?".to_string(), |r| r.to_string())
+                ))
+            })?;
+            let inner = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+            table.insert(key, py_to_toml(&item, &inner)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
+        let values = items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| py_to_toml(item, &format!("{path}[{i}]")))
+            .collect::<PyResult<_>>()?;
+        return Ok(toml::Value::Array(values));
+    }
+    if value.is_none() {
+        return Err(at("None has no TOML form (leave the key out for its default)"));
+    }
+    // numpy scalars and other numbers
+    if let Ok(f) = value.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    let type_name = value.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
+    Err(at(&format!("a {type_name} has no TOML form (use numbers, strings, booleans, lists and dicts)")))
+}
+
+/// A scenario or sweep spec given as nested dicts, as TOML text.
+#[pyfunction]
+fn dict_to_toml(mapping: &Bound<'_, PyDict>) -> PyResult<String> {
+    let value = py_to_toml(mapping.as_any(), "")?;
+    toml::to_string(&value).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))
+}
+
+fn samples(array: &PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
+    Ok(array.as_slice().map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?.to_vec())
+}
+
+/// The comfort report of `trackride comfort --json` for float64 arrays (the Python wrapper
+/// converts its arguments).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (t, ax, ay, az, posture, wx, wy, wz, exposure_h, subtract_first_sample))]
+fn comfort<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    ax: PyReadonlyArray1<'py, f64>,
+    ay: PyReadonlyArray1<'py, f64>,
+    az: PyReadonlyArray1<'py, f64>,
+    posture: &str,
+    wx: Option<PyReadonlyArray1<'py, f64>>,
+    wy: Option<PyReadonlyArray1<'py, f64>>,
+    wz: Option<PyReadonlyArray1<'py, f64>>,
+    exposure_h: f64,
+    subtract_first_sample: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let name = "comfort";
+    let posture = reports::posture("posture", posture).map_err(py_err)?;
+    let exposure_h = reports::exposure_h("exposure_h", exposure_h).map_err(py_err)?;
+    let [t, ax, ay, az] = [("t", &t), ("ax", &ax), ("ay", &ay), ("az", &az)].map(|(n, a)| samples(a, n));
+    let (t, ax, ay, az) = (t?, ax?, ay?, az?);
+    let rotation = match (wx, wy, wz) {
+        (None, None, None) => None,
+        (Some(wx), Some(wy), Some(wz)) => {
+            Some([samples(&wx, "wx")?, samples(&wy, "wy")?, samples(&wz, "wz")?])
+        }
+        _ => return Err(ScenarioError::new_err("wx, wy, wz: give all three angular velocities or none")),
+    };
+    if let Some(other) = [&ax, &ay, &az].iter().map(|c| c.len()).find(|&len| len != t.len()) {
+        return Err(ScenarioError::new_err(format!(
+            "{name}: the signals differ in length ({other} samples, t has {})",
+            t.len()
+        )));
+    }
+    let report = py.detach(|| {
+        let rate_hz = reports::sample_rate(name, "t", &t)?;
+        let rate_hz = reports::rate("t", rate_hz)?;
+        let record = SeatRecord {
+            name,
+            rate_hz,
+            accelerations: [&ax, &ay, &az],
+            angular_velocities: rotation.as_ref().map(|[x, y, z]| [x.as_slice(), y.as_slice(), z.as_slice()]),
+        };
+        reports::comfort_json(&record, &ComfortOptions { posture, exposure_h, subtract_first_sample })
+    });
+    json_to_py(py, &report.map_err(py_err)?)
+}
+
+/// The modes of `trackride modes --json`: `vehicle` is a preset name or the path of a vehicle
+/// file (str or os.PathLike).
+#[pyfunction]
+#[pyo3(signature = (vehicle, speed_kmh=0.0))]
+fn modes<'py>(py: Python<'py>, vehicle: &Bound<'py, PyAny>, speed_kmh: f64) -> PyResult<Bound<'py, PyAny>> {
+    let speed_kmh = reports::speed_kmh("speed_kmh", speed_kmh).map_err(py_err)?;
+    let preset: Option<String> =
+        if vehicle.is_instance_of::<PyString>() { Some(vehicle.extract()?) } else { None };
+    let (label, params) = match preset {
+        Some(name) if vehicle::presets::by_name(&name).is_some() || !PathBuf::from(&name).is_file() => {
+            (name.clone(), reports::vehicle_preset("vehicle", &name).map_err(py_err)?)
+        }
+        _ => {
+            let path: PathBuf = vehicle.extract().map_err(|_| {
+                ScenarioError::new_err("vehicle: expected a preset name or the path of a vehicle file")
+            })?;
+            (path.display().to_string(), reports::vehicle_file(&path).map_err(py_err)?)
+        }
+    };
+    let modes = py.detach(|| reports::modes(&label, &params, speed_kmh)).map_err(py_err)?;
+    json_to_py(py, &reports::modes_json(&modes))
+}
+
+/// The names of the vehicle presets.
+#[pyfunction]
+fn vehicle_presets() -> Vec<&'static str> {
+    vehicle::presets::NAMES.to_vec()
+}
+
+#[pymodule]
+fn _trackride(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("RunError", py.get_type::<RunError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(dict_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort, m)?)?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle_presets, m)?)?;
+    Ok(())
+}
