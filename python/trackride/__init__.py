@@ -204,6 +204,10 @@ class SweepRun:
     def __reduce__(self):
         return (SweepRun, (self.spec, self.index))
 
+    def __dask_tokenize__(self) -> tuple:
+        # Dask names a task by its arguments: a run is its spec's source and index.
+        return ("trackride.SweepRun", self.index) + self.spec._key()
+
     def __eq__(self, other: object) -> bool:
         return isinstance(other, SweepRun) and (self.spec, self.index) == (other.spec, other.index)
 

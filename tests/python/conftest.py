@@ -17,7 +17,7 @@ def trackride_binary():
     return path
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def cli():
     """Runs `trackride ARGS...`; returns the completed process (text output)."""
 

@@ -6,13 +6,15 @@
 //! carrying the CLI's one-line message. Everything else (loading, checking, stepping, reports) is
 //! the scenario crate's, so Python gets the same numbers as `trackride`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use numpy::PyReadonlyArray1;
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use scenario::reports::{self, ComfortOptions, SeatRecord};
+use scenario::sweep::{self, Column, Kind, Outcome, Run, Spec};
+use scenario::{Loaded, SampleSink, Session};
 use serde_json::Value;
 
 pyo3::create_exception!(
@@ -190,17 +192,260 @@ fn modes<'py>(py: Python<'py>, vehicle: &Bound<'py, PyAny>, speed_kmh: f64) -> P
         if vehicle.is_instance_of::<PyString>() { Some(vehicle.extract()?) } else { None };
     let (label, params) = match preset {
         Some(name) if vehicle::presets::by_name(&name).is_some() || !PathBuf::from(&name).is_file() => {
-            (name.clone(), reports::vehicle_preset("vehicle", &name).map_err(py_err)?)
+            (name.clone(), scenario::model::vehicle_preset("vehicle", &name).map_err(py_err)?)
         }
         _ => {
             let path: PathBuf = vehicle.extract().map_err(|_| {
                 ScenarioError::new_err("vehicle: expected a preset name or the path of a vehicle file")
             })?;
-            (path.display().to_string(), reports::vehicle_file(&path).map_err(py_err)?)
+            (path.display().to_string(), scenario::model::read_vehicle_file(&path).map_err(py_err)?)
         }
     };
     let modes = py.detach(|| reports::modes(&label, &params, speed_kmh)).map_err(py_err)?;
     json_to_py(py, &reports::modes_json(&modes))
+}
+
+/// A scenario from where the Python `Scenario` says it comes from: `kind` is `builtin`, `file`
+/// (`payload` the path) or `text` (`payload` the TOML, called `name` in messages, relative paths
+/// read from `base_dir`).
+fn load(kind: &str, payload: &str, name: &str, base_dir: &str) -> scenario::Result<Loaded> {
+    match kind {
+        "builtin" => Loaded::builtin(),
+        "file" => Loaded::from_file(Path::new(payload)),
+        "text" => Loaded::from_text(name, payload, PathBuf::from(base_dir)),
+        other => Err(scenario::Error::invalid(format!("scenario: unknown source kind '{other}'"))),
+    }
+}
+
+/// Reads and checks a scenario (the GIL released); raises ScenarioError with the CLI's message.
+#[pyfunction]
+fn check_scenario(py: Python<'_>, kind: &str, payload: &str, name: &str, base_dir: &str) -> PyResult<()> {
+    py.detach(|| load(kind, payload, name, base_dir).map(|_| ())).map_err(py_err)
+}
+
+/// The rows of a run, column by column.
+struct ColumnSink {
+    columns: Vec<Vec<f64>>,
+}
+
+impl SampleSink for ColumnSink {
+    fn push_row(&mut self, row: &[f64]) -> Result<(), String> {
+        for (column, value) in self.columns.iter_mut().zip(row) {
+            column.push(*value);
+        }
+        Ok(())
+    }
+}
+
+type Timeseries = Option<(Vec<String>, Vec<Vec<f64>>)>;
+
+/// Runs a scenario with the GIL released: `(summary, timeseries)`, the summary.json dict and the
+/// columns by name as float64 arrays (the vectors handed to numpy, not copied), or `None`
+/// without `timeseries`.
+#[pyfunction]
+fn run<'py>(
+    py: Python<'py>,
+    kind: &str,
+    payload: &str,
+    name: &str,
+    base_dir: &str,
+    timeseries: bool,
+) -> PyResult<(Bound<'py, PyAny>, Option<Bound<'py, PyDict>>)> {
+    let (summary, columns) = py
+        .detach(|| -> scenario::Result<(Value, Timeseries)> {
+            let mut session = Session::new(load(kind, payload, name, base_dir)?)?;
+            if !timeseries {
+                return Ok((session.run_with_summary(&mut [], &mut |_| {})?, None));
+            }
+            let rows = usize::try_from(session.timing().rows).unwrap_or(0);
+            let names = session.columns().to_vec();
+            let mut sink = ColumnSink { columns: names.iter().map(|_| Vec::with_capacity(rows)).collect() };
+            let summary = session.run_with_summary(&mut [&mut sink], &mut |_| {})?;
+            Ok((summary, Some((names, sink.columns))))
+        })
+        .map_err(py_err)?;
+    let summary = json_to_py(py, &summary)?;
+    let columns = match columns {
+        None => None,
+        Some((names, data)) => {
+            let dict = PyDict::new(py);
+            for (name, values) in names.into_iter().zip(data) {
+                dict.set_item(name, PyArray1::from_vec(py, values))?;
+            }
+            Some(dict)
+        }
+    };
+    Ok((summary, columns))
+}
+
+fn value_to_py<'py>(py: Python<'py>, value: &sweep::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        sweep::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        sweep::Value::Float(f) => PyFloat::new(py, *f).into_any(),
+        sweep::Value::Text(s) => PyString::new(py, s).into_any(),
+        sweep::Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+    })
+}
+
+fn value_from_py(value: &Bound<'_, PyAny>) -> PyResult<sweep::Value> {
+    Ok(if value.is_instance_of::<PyBool>() {
+        sweep::Value::Bool(value.extract()?)
+    } else if value.is_instance_of::<PyInt>() {
+        sweep::Value::Integer(value.extract()?)
+    } else if value.is_instance_of::<PyString>() {
+        sweep::Value::Text(value.extract()?)
+    } else {
+        sweep::Value::Float(value.extract()?)
+    })
+}
+
+/// An outcome as the Python `SweepOutcome` fields: `(index, values, metrics, error)`, metrics a
+/// list of `(name, value)` or `None` when the run failed.
+fn outcome_to_py<'py>(py: Python<'py>, outcome: &Outcome) -> PyResult<Bound<'py, PyTuple>> {
+    let values = PyList::empty(py);
+    for value in &outcome.values {
+        values.append(value_to_py(py, value)?)?;
+    }
+    let (metrics, error) = match &outcome.result {
+        Ok(leaves) => (Some(leaves.clone()), None),
+        Err(message) => (None, Some(message.clone())),
+    };
+    (outcome.index, values, metrics, error).into_pyobject(py)
+}
+
+/// `(index, values, metrics, error)` as Python gives them.
+type OutcomeFields<'py> = (usize, Vec<Bound<'py, PyAny>>, Option<Vec<(String, f64)>>, Option<String>);
+
+fn outcome_from_py(item: &Bound<'_, PyAny>) -> PyResult<Outcome> {
+    let (index, values, metrics, error): OutcomeFields<'_> = item.extract().map_err(|_| {
+        PyValueError::new_err("outcomes: expected SweepOutcome tuples (index, values, metrics, error)")
+    })?;
+    let values = values.iter().map(value_from_py).collect::<PyResult<_>>()?;
+    let result = match (metrics, error) {
+        (_, Some(message)) => Err(message),
+        (Some(leaves), None) => Ok(leaves),
+        (None, None) => {
+            return Err(PyValueError::new_err("outcomes: an outcome has neither metrics nor error"))
+        }
+    };
+    Ok(Outcome { index, values, result })
+}
+
+/// A checked sweep spec and its runs (every run's scenario built and checked), shared by the
+/// Python `SweepSpec`, `SweepRun` and `sweep`.
+#[pyclass(frozen, module = "trackride._trackride")]
+struct SweepPlan {
+    varied: Vec<String>,
+    kinds: Vec<Kind>,
+    runs: Vec<Run>,
+}
+
+impl SweepPlan {
+    fn get(&self, index: usize) -> PyResult<&Run> {
+        self.runs.get(index).ok_or_else(|| {
+            pyo3::exceptions::PyIndexError::new_err(format!(
+                "run {index}: the sweep has {} runs",
+                self.runs.len()
+            ))
+        })
+    }
+}
+
+#[pymethods]
+impl SweepPlan {
+    /// Reads and checks a sweep spec (`kind`, `payload`, `name` and `base_dir` as for a scenario).
+    #[new]
+    fn new(py: Python<'_>, kind: &str, payload: &str, name: &str, base_dir: &str) -> PyResult<Self> {
+        py.detach(|| -> scenario::Result<Self> {
+            let spec = match kind {
+                "file" => Spec::from_file(Path::new(payload))?,
+                "text" => Spec::from_text(name, payload, PathBuf::from(base_dir))?,
+                other => {
+                    return Err(scenario::Error::invalid(format!("spec: unknown source kind '{other}'")))
+                }
+            };
+            Ok(Self { varied: spec.varied(), kinds: spec.varied_kinds(), runs: spec.runs()? })
+        })
+        .map_err(py_err)
+    }
+
+    /// The varied keys, in column order.
+    #[getter]
+    fn varied(&self) -> Vec<String> {
+        self.varied.clone()
+    }
+
+    fn __len__(&self) -> usize {
+        self.runs.len()
+    }
+
+    /// The varied keys' values in run `index`.
+    fn values<'py>(&self, py: Python<'py>, index: usize) -> PyResult<Bound<'py, PyList>> {
+        let list = PyList::empty(py);
+        for value in &self.get(index)?.values {
+            list.append(value_to_py(py, value)?)?;
+        }
+        Ok(list)
+    }
+
+    /// Runs run `index` (the GIL released) to its outcome tuple.
+    fn run<'py>(&self, py: Python<'py>, index: usize) -> PyResult<Bound<'py, PyTuple>> {
+        let run = self.get(index)?;
+        let outcome = py.detach(|| sweep::run_one(run, None));
+        outcome_to_py(py, &outcome)
+    }
+
+    /// Runs every run on `jobs` threads (default: all cores), the GIL released; outcome tuples in
+    /// run order.
+    #[pyo3(signature = (jobs=None))]
+    fn run_all<'py>(&self, py: Python<'py>, jobs: Option<usize>) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+        if jobs == Some(0) {
+            return Err(ScenarioError::new_err("jobs: must be at least 1"));
+        }
+        let outcomes = py
+            .detach(|| -> Result<Vec<Outcome>, String> {
+                let all = || sweep::run_all(&self.runs, None, &|_| {});
+                match jobs {
+                    None => Ok(all()),
+                    Some(n) => {
+                        let pool = rayon::ThreadPoolBuilder::new()
+                            .num_threads(n)
+                            .build()
+                            .map_err(|e| e.to_string())?;
+                        Ok(pool.install(all))
+                    }
+                }
+            })
+            .map_err(RunError::new_err)?;
+        outcomes.iter().map(|o| outcome_to_py(py, o)).collect()
+    }
+
+    /// The results table of `outcomes` (outcome tuples, any order): `[(name, type, values)]`
+    /// with type `int64`, `float64` or `string` and `None` for nulls, rows in run order, the
+    /// columns `trackride sweep` writes.
+    fn table<'py>(&self, py: Python<'py>, outcomes: Vec<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyList>> {
+        let mut outcomes: Vec<Outcome> = outcomes.iter().map(outcome_from_py).collect::<PyResult<_>>()?;
+        outcomes.sort_by_key(|o| o.index);
+        if let Some(o) = outcomes.iter().find(|o| o.values.len() != self.varied.len()) {
+            return Err(PyValueError::new_err(format!(
+                "outcomes: run {} has {} values, the sweep varies {} keys",
+                o.index,
+                o.values.len(),
+                self.varied.len()
+            )));
+        }
+        let columns = sweep::table(&self.varied, &self.kinds, &outcomes);
+        let list = PyList::empty(py);
+        for (name, column) in columns {
+            let item = match column {
+                Column::Integer(values) => (name, "int64", values.into_pyobject(py)?.into_any()),
+                Column::Float(values) => (name, "float64", values.into_pyobject(py)?.into_any()),
+                Column::Text(values) => (name, "string", values.into_pyobject(py)?.into_any()),
+            };
+            list.append(item)?;
+        }
+        Ok(list)
+    }
 }
 
 /// The names of the vehicle presets.
@@ -219,5 +464,8 @@ fn _trackride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(check_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_class::<SweepPlan>()?;
     Ok(())
 }

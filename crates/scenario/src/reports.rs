@@ -5,8 +5,6 @@
 //! Checks take the name the caller knows the value by (`--posture` for the CLI, `posture` for
 //! Python), so each front end's messages name its own flag or argument.
 
-use std::path::Path;
-
 use human_load::{about_rest, evaluate, ComfortReport, Evaluation, Posture, SeatSignals};
 use serde_json::{json, Value};
 use vehicle::{Mode, VehicleParams};
@@ -15,24 +13,6 @@ use crate::error::{Error, Result};
 
 /// The rate the ISO 2631 weightings need at least (Hz).
 pub const MIN_RATE_HZ: f64 = 200.0;
-
-/// The vehicle preset `name`; unknown names list the presets. `key` names the flag or argument.
-pub fn vehicle_preset(key: &str, name: &str) -> Result<VehicleParams> {
-    vehicle::presets::by_name(name).ok_or_else(|| {
-        Error::invalid(format!(
-            "{key}: unknown vehicle preset '{name}'; presets: {}",
-            vehicle::presets::NAMES.join(", ")
-        ))
-    })
-}
-
-/// A vehicle file (TOML, as `trackride vehicle show PRESET` prints one).
-pub fn vehicle_file(path: &Path) -> Result<VehicleParams> {
-    let name = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| Error::invalid(format!("{name}: cannot read: {e}")))?;
-    vehicle::vehicle_file::from_toml(&name, &text).map_err(|e| Error::invalid(e.to_string()))
-}
 
 /// A posture by its name, `seated` or `standing`.
 pub fn posture(key: &str, text: &str) -> Result<Posture> {
@@ -75,15 +55,16 @@ pub fn sample_rate(name: &str, time_column: &str, t: &[f64]) -> Result<f64> {
         return Err(Error::invalid(format!("{name}: fewer than two rows")));
     }
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-    if !(dt > 0.0) {
+    if dt.is_nan() || dt <= 0.0 {
         return Err(Error::invalid(format!("{name}: column '{time_column}' is not increasing")));
     }
     for (i, pair) in t.windows(2).enumerate() {
-        if !(((pair[1] - pair[0]) - dt).abs() <= 1e-6 * dt.max(1e-9) + 1e-9) {
+        let step = pair[1] - pair[0];
+        if step.is_nan() || (step - dt).abs() > 1e-6 * dt.max(1e-9) + 1e-9 {
             return Err(Error::invalid(format!(
                 "{name}: row {}: '{time_column}' is not evenly spaced (step {} s, expected {dt} s)",
                 i + 2,
-                pair[1] - pair[0]
+                step
             )));
         }
     }
@@ -203,10 +184,6 @@ mod tests {
             posture("posture", "lying").unwrap_err(),
             Error::invalid("posture: 'lying' is not one of seated, standing")
         );
-        let err = vehicle_preset("vehicle", "tiger").unwrap_err().to_string();
-        assert!(
-            err.starts_with("vehicle: unknown vehicle preset 'tiger'; presets: ") && err.contains("m113")
-        );
         assert!(exposure_h("exposure_h", 25.0).unwrap_err().to_string().contains("more than a day"));
         assert!(speed_kmh("speed_kmh", -1.0).unwrap_err().to_string().starts_with("speed_kmh: must not"));
         assert!(rate("rate", 100.0).unwrap_err().to_string().starts_with("rate: 100 Hz is below"));
@@ -246,7 +223,7 @@ mod tests {
             .to_string()
             .contains("differ in length"));
 
-        let params = vehicle_preset("vehicle", "m113").unwrap();
+        let params = vehicle::presets::by_name("m113").unwrap();
         let value = modes_json(&modes("m113", &params, 0.0).unwrap());
         assert!(value["modes"].as_array().unwrap().iter().any(|m| m["motion"] == "bounce"));
     }

@@ -1,0 +1,155 @@
+"""`trackride.run` reports what `trackride run` writes (summary.json and timeseries.csv, bit for
+bit) for a scenario given as a path, TOML text or a dict; bad input raises the CLI's message;
+scenarios and results pickle; the GIL is released while the model runs."""
+
+import csv
+import json
+import pickle
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import trackride
+
+SCENARIO = """\
+duration = 4.0
+dt = 0.001
+output_rate = 100.0
+seed = 7
+
+[vehicle]
+preset = "m113"
+
+[terrain]
+type = "iso8608"
+class = "C"
+
+[[terrain.obstacles]]
+type = "half_round"
+at = 15.0
+radius = 0.15
+
+[motion]
+speed_kmh = 25.0
+"""
+
+
+def cli_run(cli, scenario_path, out_dir):
+    out = cli("run", scenario_path, "--out", out_dir)
+    assert out.returncode == 0, out.stderr
+    summary = json.loads((Path(out_dir) / "summary.json").read_text())
+    with open(Path(out_dir) / "timeseries.csv") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    columns = {name: np.array([float(r[j]) for r in body]) for j, name in enumerate(header)}
+    return summary, columns
+
+
+@pytest.fixture(scope="module")
+def scenario_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scenario") / "bump.toml"
+    path.write_text(SCENARIO)
+    return path
+
+
+def test_run_equals_the_cli_bit_for_bit(cli, tmp_path, scenario_file):
+    summary, columns = cli_run(cli, scenario_file, tmp_path / "out")
+    result = trackride.run(scenario_file)
+    assert result.summary == summary
+    assert list(result.timeseries) == list(columns)
+    for name, values in columns.items():
+        got = result.timeseries[name]
+        assert got.dtype == np.float64 and got.shape == values.shape, name
+        assert np.array_equal(got, values), name
+    assert len(result.timeseries["t"]) == 401  # 4 s at 100 rows a second, and t = 0
+
+
+# SCENARIO as the dict of tables the TOML holds
+SCENARIO_DICT = {
+    "duration": 4.0,
+    "dt": 0.001,
+    "output_rate": 100.0,
+    "seed": 7,
+    "vehicle": {"preset": "m113"},
+    "terrain": {
+        "type": "iso8608",
+        "class": "C",
+        "obstacles": [{"type": "half_round", "at": 15.0, "radius": 0.15}],
+    },
+    "motion": {"speed_kmh": 25.0},
+}
+
+
+def test_a_path_text_and_dict_give_the_same_run(scenario_file):
+    from_file = trackride.run(str(scenario_file), timeseries=False)
+    assert from_file.timeseries == {}
+    from_text = trackride.run(SCENARIO, timeseries=False)
+    from_dict = trackride.run(SCENARIO_DICT, timeseries=False)
+    assert from_text.summary == from_file.summary
+    assert from_dict.summary == from_file.summary
+    # and another scenario gives another summary, so equality means something
+    faster = dict(SCENARIO_DICT, motion={"speed_kmh": 35.0})
+    assert trackride.run(faster, timeseries=False).summary != from_file.summary
+
+
+def test_bad_input_names_the_key(cli, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SCENARIO.replace("speed_kmh = 25.0", "speed_kmh = 25.0\nsped = 3"))
+    out = cli("run", bad, "--out", tmp_path / "o", "--check")
+    assert out.returncode == 2
+    message = out.stderr.strip().removeprefix("error: ")
+    with pytest.raises(trackride.ScenarioError) as err:
+        trackride.run(bad)
+    assert str(err.value) == message
+    assert "sped" in str(err.value) and "[motion]" in str(err.value)
+    # the same scenario as text and as a dict: named <string> / <dict>, the key still named
+    with pytest.raises(trackride.ScenarioError) as err:
+        trackride.run(bad.read_text())
+    assert str(err.value).startswith("<string>:") and "sped" in str(err.value)
+    with pytest.raises(trackride.ScenarioError) as err:
+        trackride.run({"duration": 2.0, "motion": {"speed_kmh": 10.0, "sped": 3}})
+    assert str(err.value).startswith("<dict>") and "sped" in str(err.value)
+    with pytest.raises(ValueError, match="cannot read"):
+        trackride.run(tmp_path / "missing.toml")
+    with pytest.raises(trackride.ScenarioError, match="motion.speed_kmh: None"):
+        trackride.run({"motion": {"speed_kmh": None}})
+    with pytest.raises(TypeError):
+        trackride.run(3.5)
+
+
+def test_scenarios_and_results_pickle(scenario_file):
+    scenario = trackride.Scenario(scenario_file)
+    back = pickle.loads(pickle.dumps(scenario))
+    assert back == scenario
+    result = back.run()
+    copy = pickle.loads(pickle.dumps(result))
+    assert copy.summary == result.summary
+    assert all(np.array_equal(copy.timeseries[k], v) for k, v in result.timeseries.items())
+    text = trackride.Scenario(SCENARIO)
+    assert pickle.loads(pickle.dumps(text)).run(timeseries=False).summary == result.summary
+
+
+def test_the_gil_is_released_while_the_model_runs(scenario_file):
+    long = trackride.Scenario(SCENARIO.replace("duration = 4.0", "duration = 120.0"))
+    done = {}
+
+    def work():
+        start = time.perf_counter()
+        long.run(timeseries=False)
+        done["seconds"] = time.perf_counter() - start
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    # While the run goes on, this thread keeps running Python: the longest pause between two of
+    # its iterations stays far below the run's length (with the GIL held it would be all of it).
+    last, longest = time.perf_counter(), 0.0
+    while thread.is_alive():
+        now = time.perf_counter()
+        longest, last = max(longest, now - last), now
+        time.sleep(0.001)
+    thread.join()
+    assert done["seconds"] > 0.05, done
+    assert longest < 0.5 * done["seconds"], (longest, done)
