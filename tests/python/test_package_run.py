@@ -88,11 +88,16 @@ def test_a_path_text_and_dict_give_the_same_run(scenario_file):
     assert from_file.timeseries == {}
     from_text = trackride.run(SCENARIO, timeseries=False)
     from_dict = trackride.run(SCENARIO_DICT, timeseries=False)
+    # summary.json names its scenario file; everything else is the same
+    assert from_file.summary.pop("scenario_file") == str(scenario_file)
+    assert from_text.summary.pop("scenario_file") == "<string>"
+    assert from_dict.summary.pop("scenario_file") == "<dict>"
     assert from_text.summary == from_file.summary
     assert from_dict.summary == from_file.summary
     # and another scenario gives another summary, so equality means something
     faster = dict(SCENARIO_DICT, motion={"speed_kmh": 35.0})
-    assert trackride.run(faster, timeseries=False).summary != from_file.summary
+    faster = trackride.run(faster, timeseries=False).summary
+    assert faster.pop("scenario_file") == "<dict>" and faster != from_file.summary
 
 
 def test_bad_input_names_the_key(cli, tmp_path):
@@ -129,7 +134,9 @@ def test_scenarios_and_results_pickle(scenario_file):
     assert copy.summary == result.summary
     assert all(np.array_equal(copy.timeseries[k], v) for k, v in result.timeseries.items())
     text = trackride.Scenario(SCENARIO)
-    assert pickle.loads(pickle.dumps(text)).run(timeseries=False).summary == result.summary
+    again = pickle.loads(pickle.dumps(text)).run(timeseries=False).summary
+    assert again.pop("scenario_file") == "<string>" and result.summary.pop("scenario_file") == str(scenario_file)
+    assert again == result.summary
 
 
 def test_the_gil_is_released_while_the_model_runs(scenario_file):

@@ -17,7 +17,7 @@ import trackride
 BASE = {
     "duration": 1.5,
     "dt": 0.001,
-    "output_rate": 50.0,
+    "output_rate": 200.0,
     "vehicle": {"preset": "m113"},
     "terrain": {"type": "iso8608", "class": "C"},
     "motion": {"speed_kmh": 10.0},
@@ -33,7 +33,7 @@ seed = [1, 2]
 [scenario]
 duration = 1.5
 dt = 0.001
-output_rate = 50.0
+output_rate = 200.0
 
 [scenario.vehicle]
 preset = "m113"
