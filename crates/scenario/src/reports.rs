@@ -197,7 +197,7 @@ mod tests {
             Error::invalid("r: column 't' is not increasing")
         );
         let err = sample_rate("r", "t", &[0.0, 0.1, 0.3, 0.4]).unwrap_err().to_string();
-        assert!(err.starts_with("r: row 3: 't' is not evenly spaced"), "{err}");
+        assert!(err.starts_with("r: row 2: 't' is not evenly spaced"), "{err}");
         assert!(sample_rate("r", "t", &[0.0, f64::NAN, 2.0]).is_err());
     }
 
