@@ -10,6 +10,7 @@ pub mod columns;
 pub mod course;
 pub mod error;
 pub mod model;
+pub mod reports;
 pub mod schema;
 pub mod session;
 pub mod summary;
