@@ -95,6 +95,7 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     let a = jacobian(&sim);
     let n = sim.wheel_count();
     let dofs = 7 + n; // x y z φx φy φz, wheels, s
+
     // nalgebra's plain `complex_eigenvalues` iterates until the Schur form converges, which for
     // parts of wildly different scale (an arm of 1e9 kg on an 11 t hull) is never: cap the sweeps
     let eigenvalues = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_SWEEPS)
