@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use scenario::reports::{self, ComfortOptions, SeatRecord};
 use scenario::sweep::{self, Column, Kind, Outcome, Run, Spec};
-use scenario::{Loaded, SampleSink, Session};
+use scenario::{ColumnRecorder, Loaded, Session};
 use serde_json::Value;
 
 pyo3::create_exception!(
@@ -223,20 +223,6 @@ fn check_scenario(py: Python<'_>, kind: &str, payload: &str, name: &str, base_di
     py.detach(|| load(kind, payload, name, base_dir).map(|_| ())).map_err(py_err)
 }
 
-/// The rows of a run, column by column.
-struct ColumnSink {
-    columns: Vec<Vec<f64>>,
-}
-
-impl SampleSink for ColumnSink {
-    fn push_row(&mut self, row: &[f64]) -> Result<(), String> {
-        for (column, value) in self.columns.iter_mut().zip(row) {
-            column.push(*value);
-        }
-        Ok(())
-    }
-}
-
 type Timeseries = Option<(Vec<String>, Vec<Vec<f64>>)>;
 
 /// Runs a scenario with the GIL released: `(summary, timeseries)`, the summary.json dict and the
@@ -259,7 +245,7 @@ fn run<'py>(
             }
             let rows = usize::try_from(session.timing().rows).unwrap_or(0);
             let names = session.columns().to_vec();
-            let mut sink = ColumnSink { columns: names.iter().map(|_| Vec::with_capacity(rows)).collect() };
+            let mut sink = ColumnRecorder::new(names.len(), rows);
             let summary = session.run_with_summary(&mut [&mut sink], &mut |_| {})?;
             Ok((summary, Some((names, sink.columns))))
         })
@@ -402,21 +388,8 @@ impl SweepPlan {
         if jobs == Some(0) {
             return Err(ScenarioError::new_err("jobs: must be at least 1"));
         }
-        let outcomes = py
-            .detach(|| -> Result<Vec<Outcome>, String> {
-                let all = || sweep::run_all(&self.runs, None, &|_| {});
-                match jobs {
-                    None => Ok(all()),
-                    Some(n) => {
-                        let pool = rayon::ThreadPoolBuilder::new()
-                            .num_threads(n)
-                            .build()
-                            .map_err(|e| e.to_string())?;
-                        Ok(pool.install(all))
-                    }
-                }
-            })
-            .map_err(RunError::new_err)?;
+        let outcomes =
+            py.detach(|| sweep::run_all_on(&self.runs, jobs, None, &|_| {})).map_err(RunError::new_err)?;
         outcomes.iter().map(|o| outcome_to_py(py, o)).collect()
     }
 

@@ -1,7 +1,7 @@
 //! The row of a run: its columns in order (fixed by the project's interface: timeseries.csv,
 //! the Parquet file, the Python package's timeseries and the sweep all use this layout).
 
-/// The first columns of timeseries.csv, fixed by issue 4, in this order.
+/// The first columns of timeseries.csv in this order: an interface that tools outside the project read.
 pub const BASE_COLUMNS: [&str; 15] = [
     "t",
     "s",

@@ -19,4 +19,4 @@ pub mod sweep;
 pub use error::{Error, Result};
 pub use model::Ride;
 pub use schema::{Loaded, Scenario, Timing};
-pub use session::{run_summary, SampleSink, Session};
+pub use session::{ColumnRecorder, SampleSink, Session};

@@ -156,7 +156,7 @@ pub fn modes(label: &str, params: &VehicleParams, speed_kmh: f64) -> Result<Vec<
         .map_err(|e| Error::failed(format!("modal analysis of '{label}': {e}")))
 }
 
-/// One mode as an element of `{"modes": [...]}` (issue #4 fixes these keys): the participation
+/// One mode as an element of `{"modes": [...]}` (keys that scripts outside the project read): the participation
 /// shares are left out, and a non-oscillating mode has `null` damped frequency and decrements.
 pub fn mode_json(m: &Mode) -> Value {
     json!({

@@ -319,12 +319,17 @@ impl Loaded {
             toml::from_str(text).map_err(|e| Error::invalid(describe_toml_error(name, text, &e)))?;
         scenario.check().map_err(|e| {
             let line = e.key.and_then(|key| vehicle::vehicle_file::key_line(text, key));
-            Error::invalid(match line {
-                Some(line) => format!("{name}:{line}: {}", e.message),
-                None => format!("{name}: {}", e.message),
-            })
+            at_line(name, line, &e.message)
         })?;
         Ok(Self { scenario, name: name.to_string(), base_dir })
+    }
+}
+
+/// Bad input in file `name`: `name:LINE: message`, or `name: message` when no line is known.
+pub(crate) fn at_line(name: &str, line: Option<usize>, message: &str) -> Error {
+    match line {
+        Some(line) => Error::invalid(format!("{name}:{line}: {message}")),
+        None => Error::invalid(format!("{name}: {message}")),
     }
 }
 

@@ -144,7 +144,24 @@ fn hand_out(
     Ok(())
 }
 
-/// Builds and runs a checked scenario, returning its summary.json (what `trackride run` reports).
-pub fn run_summary(loaded: Loaded) -> Result<Value> {
-    Session::new(loaded)?.run_with_summary(&mut [], &mut |_| {})
+/// Every row of a run kept in memory, column by column (the Python package's timeseries, the
+/// rows a run's report is drawn from).
+pub struct ColumnRecorder {
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl ColumnRecorder {
+    /// Room for `rows` rows of `width` columns.
+    pub fn new(width: usize, rows: usize) -> Self {
+        Self { columns: (0..width).map(|_| Vec::with_capacity(rows)).collect() }
+    }
+}
+
+impl SampleSink for ColumnRecorder {
+    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+        for (column, value) in self.columns.iter_mut().zip(row) {
+            column.push(*value);
+        }
+        Ok(())
+    }
 }

@@ -283,13 +283,6 @@ impl SummaryRecorder {
     }
 }
 
-impl crate::SampleSink for SummaryRecorder {
-    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
-        SummaryRecorder::push_row(self, row);
-        Ok(())
-    }
-}
-
 /// summary.json of a finished run: the scenario as read, the run's lengths, the vehicle's
 /// parameters, the statistics sections and the comfort evaluation.
 pub fn summary_json(

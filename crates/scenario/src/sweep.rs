@@ -9,7 +9,7 @@
 //! sample. Every run's scenario is built and checked before any run starts.
 //!
 //! A run's result is every numeric leaf of its summary.json, flattened with `.` (array elements by
-//! index: `vehicle.stations.0.x`), exactly as [`crate::run_summary`] reports it; a run that fails
+//! index: `vehicle.stations.0.x`), exactly as [`crate::Session::run_with_summary`] reports it; a run that fails
 //! keeps its error text and the others go on. Runs are pure functions of their scenario, so the
 //! results do not depend on the thread count, and a shard (runs with `index % N == I - 1`) holds
 //! exactly the rows the whole sweep has for those runs.
@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::Value as Json;
 
-use crate::schema::{describe_toml_error, Loaded, Scenario};
+use crate::schema::{at_line, describe_toml_error, Loaded, Scenario};
 use crate::session::Session;
 use crate::{Error, Result};
 
@@ -179,12 +179,8 @@ impl Spec {
 
     /// Parses a spec; `dir` is where a relative `scenario` path is looked for.
     pub fn from_text(name: &str, text: &str, dir: PathBuf) -> Result<Self> {
-        let at = |key: &str, message: String| -> Error {
-            match vehicle::vehicle_file::key_line(text, key) {
-                Some(line) => Error::invalid(format!("{name}:{line}: {message}")),
-                None => Error::invalid(format!("{name}: {message}")),
-            }
-        };
+        let at =
+            |key: &str, message: String| at_line(name, vehicle::vehicle_file::key_line(text, key), &message);
         let table: toml::Table =
             toml::from_str(text).map_err(|e| Error::invalid(describe_toml_error(name, text, &e)))?;
         for key in table.keys() {
@@ -296,7 +292,7 @@ impl Spec {
                 "{name}: {total} runs is more than {MAX_RUNS}; split the study"
             )));
         }
-        for (key, _) in spec.grid.iter().map(|(k, v)| (k, v.len())) {
+        for (key, _) in &spec.grid {
             if spec.random.iter().any(|(r, _)| r == key) {
                 return Err(at(&format!("random.{key}"), format!("[random] {key}: also varied in [grid]")));
             }
@@ -435,11 +431,7 @@ impl Spec {
     fn key_error(&self, key: &str, message: &str) -> Error {
         let section = self.section_of(key);
         let line = vehicle::vehicle_file::key_line(&self.text, &format!("{section}.{key}"));
-        let prefix = match line {
-            Some(l) => format!("{}:{l}", self.name),
-            None => self.name.clone(),
-        };
-        Error::invalid(format!("{prefix}: [{section}] {key}: {message}"))
+        at_line(&self.name, line, &format!("[{section}] {key}: {message}"))
     }
 
     fn run_error(
@@ -659,6 +651,25 @@ pub fn run_all(runs: &[Run], keep: Option<&SinkFactory>, done: &(dyn Fn(&Outcome
             outcome
         })
         .collect()
+}
+
+/// [`run_all`] on `jobs` threads of its own, or on the current pool (all cores) without `jobs`.
+pub fn run_all_on(
+    runs: &[Run],
+    jobs: Option<usize>,
+    keep: Option<&SinkFactory>,
+    done: &(dyn Fn(&Outcome) + Sync),
+) -> std::result::Result<Vec<Outcome>, String> {
+    match jobs {
+        None => Ok(run_all(runs, keep, done)),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| format!("starting {n} worker threads: {e}"))?;
+            Ok(pool.install(|| run_all(runs, keep, done)))
+        }
+    }
 }
 
 /// The runs of shard `shard` of `shards` (1-based): those with `index % shards == shard - 1`.

@@ -162,11 +162,11 @@ fn invalid_utf8_is_refused_in_one_line() {
     assert_no_files(&dir.path().join("out"), "invalid UTF-8").unwrap();
 }
 
-/// Inputs the suites above found defects with, each refused now in one line that names the key.
+/// Inputs at the edges the suites above probe, each refused in one line that names the key.
 #[test]
 fn regressions_found_by_the_suites_are_refused_in_one_line() {
     let cases: &[(&str, &str)] = &[
-        // a quoted value with a line break was echoed over two lines
+        // a quoted value with a line break must not spread the message over two lines
         ("duration = 1\n[vehicle]\npreset = '''\nmulti\nline'''\n", "[vehicle] preset: unknown vehicle preset 'multi\\nline'"),
         // a derived course of 1e9 s at 30 km/h took all memory (allocation abort)
         ("duration = 1e9\n[vehicle]\npreset = \"mbt\"\n", "s.toml:1: duration:"),

@@ -107,7 +107,7 @@ const TOP_LEVEL_KEYS: &str =
 fn an_unknown_table_after_another_is_named_as_the_top_level_s_at_its_own_line() {
     for (text, header, name) in [
         (format!("{SHORT}\n[comfrot]\ndaily_exposure_h = 4\n"), "[comfrot]", "comfrot"),
-        // right after [vehicle], the case the table before it was blamed for
+        // right after [vehicle]: the unknown table, not the one before it, is named
         (SHORT.replace("[terrain]", "[comfrot]\n[terrain]"), "[comfrot]", "comfrot"),
         (format!("{SHORT}\n[[evnts]]\ntype = \"fire\"\n"), "[[evnts]]", "evnts"),
     ] {

@@ -108,14 +108,7 @@ pub fn run(args: Args) -> Result<()> {
         Ok(Box::new(KeptTimeseries(writer)))
     };
     let keep: Option<&sweep::SinkFactory> = if args.keep_timeseries { Some(&keep) } else { None };
-    let outcomes = match jobs {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .context("starting the worker threads")?
-            .install(|| sweep::run_all(&runs, keep, &done)),
-        None => sweep::run_all(&runs, keep, &done),
-    };
+    let outcomes = sweep::run_all_on(&runs, jobs, keep, &done).map_err(anyhow::Error::msg)?;
     bar.finish_and_clear();
 
     let stem = match shard {

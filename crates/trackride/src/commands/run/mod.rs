@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use scenario::columns::SEAT_CHANNELS;
-use scenario::{Loaded, SampleSink, Session};
+use scenario::{ColumnRecorder, Loaded, SampleSink, Session};
 use serde_json::Value;
 
 use crate::error::usage;
@@ -172,31 +172,27 @@ pub fn simulate(
 const KEPT_VALUES: u64 = 1 << 24;
 
 /// Every row of a run, column by column, when the run is short enough ([`KEPT_VALUES`]).
-struct KeptRows {
-    columns: Option<Vec<Vec<f64>>>,
-}
+struct KeptRows(Option<ColumnRecorder>);
 
 impl KeptRows {
     fn new(columns: &[String], rows: u64) -> Self {
         let keep = rows.saturating_mul(columns.len() as u64) <= KEPT_VALUES;
-        Self { columns: keep.then(|| columns.iter().map(|_| Vec::with_capacity(rows as usize)).collect()) }
+        Self(keep.then(|| ColumnRecorder::new(columns.len(), rows as usize)))
     }
 
     fn into_table(self, headers: &[String]) -> Result<Option<crate::table::Table>> {
-        self.columns
-            .map(|columns| crate::table::Table::from_columns("timeseries", headers.to_vec(), columns))
+        self.0
+            .map(|kept| crate::table::Table::from_columns("timeseries", headers.to_vec(), kept.columns))
             .transpose()
     }
 }
 
 impl SampleSink for KeptRows {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
-        if let Some(columns) = &mut self.columns {
-            for (column, v) in columns.iter_mut().zip(row) {
-                column.push(*v);
-            }
+        match &mut self.0 {
+            Some(kept) => kept.push_row(row),
+            None => Ok(()),
         }
-        Ok(())
     }
 }
 
