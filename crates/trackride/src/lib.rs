@@ -9,6 +9,7 @@ pub mod args;
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod number;
 pub mod output;
 pub mod parquet;
 pub mod plot;

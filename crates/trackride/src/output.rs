@@ -50,10 +50,13 @@ impl AtomicFile {
     }
 
     /// Flushes and renames the file into place.
+    ///
+    /// The rename is what makes the file appear whole; it is not forced to the disk first
+    /// (`fsync`): that guards against the operating system crashing, which a result file, written
+    /// again by running again, does not need, and on the default run it cost as much as the run.
     pub fn commit(mut self) -> Result<()> {
         let writer = self.writer.take().expect("commit once");
         let file = writer.into_inner().map_err(|e| e.into_error()).context("flushing output")?;
-        file.sync_all().ok();
         drop(file);
         fs::rename(&self.temp, &self.path)
             .with_context(|| format!("moving output into place at '{}'", self.path.display()))

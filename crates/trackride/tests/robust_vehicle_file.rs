@@ -111,6 +111,28 @@ fn regressions_found_by_the_suite_end_in_one_line() {
     assert!(matches!(v, Verdict::Ran | Verdict::Refused(_)), "{v:?}");
 }
 
+/// Sizes the suite found to crash or hang the binary: a wheel of radius 1e308 (an overflow sizing
+/// the ground's envelope) and a gauge of 1e308 (the equilibrium's SVD never returning). Each is
+/// refused in one line, exit 2, nothing written.
+#[test]
+fn sizes_found_by_the_suite_are_refused_in_one_line() {
+    for (key, value) in [("wheel_radius = ", "1e308"), ("gauge = ", "1e308"), ("shoe_pitch = ", "1e308")] {
+        let base = String::from_utf8(shown()[0].1.clone()).unwrap();
+        let at = base.find(key).unwrap();
+        let end = at + base[at..].find('\n').unwrap();
+        let text = format!("{}{key}{value}{}", &base[..at], &base[end..]);
+        let dir = tempfile::tempdir().unwrap();
+        write_case(dir.path(), text.as_bytes());
+        let what = format!("{key}{value}");
+        let out = trackride(dir.path(), &["run", "s.toml", "--out", "out", "--quiet"], &what).unwrap();
+        assert_eq!(out.code, Some(2), "{what}: {}", out.stderr);
+        assert!(matches!(verdict(&out, true, &what).unwrap(), Verdict::Refused(_)), "{what}");
+        assert_no_files(&dir.path().join("out"), &what).unwrap();
+        let out = trackride(dir.path(), &["modes", "--vehicle-file", "v.toml"], &what).unwrap();
+        assert_eq!(out.code, Some(2), "{what}: {}", out.stderr);
+    }
+}
+
 /// A station's `arm_mass = 1e9` passes the vehicle file's checks; the eigen solver on a matrix
 /// spanning 1e9 kg and 100 kg does not converge, and `modes` must say so rather than run for ever.
 #[test]

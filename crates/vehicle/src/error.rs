@@ -73,3 +73,34 @@ pub(crate) fn finite(field: &str, values: &[f64]) -> Result<(), VehicleError> {
     }
     Ok(())
 }
+
+/// m, how far any part of a vehicle (a wheel, the seat, the gauge) may lie from the hull's centre
+/// of mass: twice the length of the longest tracked vehicles built. Past it a value is a typing
+/// slip, and the course and the contact geometry would be sized by it.
+pub const MAX_EXTENT: f64 = 25.0;
+
+/// m, the largest rolling radius (a wheel's radius plus the shoe's thickness): the envelope of the
+/// ground is precomputed with a margin of that radius, so it bounds that table; twice the largest
+/// idlers and road wheels fitted to tracked vehicles.
+pub const MAX_ROLLING_RADIUS: f64 = 2.0;
+
+/// Checks that every component is finite and within [`MAX_EXTENT`] of the centre of mass.
+pub(crate) fn within_extent(field: &str, values: &[f64]) -> Result<(), VehicleError> {
+    finite(field, values)?;
+    if let Some(v) = values.iter().find(|v| v.abs() > MAX_EXTENT) {
+        return Err(VehicleError::param(
+            field,
+            format!("must be within {MAX_EXTENT} m of the hull's centre of mass, got {v} m"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that a length is positive, finite and at most `max` metres.
+pub(crate) fn positive_length(field: &str, value: f64, max: f64) -> Result<(), VehicleError> {
+    positive(field, value)?;
+    if value > max {
+        return Err(VehicleError::param(field, format!("must be at most {max} m, got {value} m")));
+    }
+    Ok(())
+}

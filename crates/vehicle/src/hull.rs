@@ -27,7 +27,7 @@ impl HullParams {
         positive("hull.mass", self.mass)?;
         let flat: Vec<f64> = self.inertia.iter().flatten().copied().collect();
         finite("hull.inertia", &flat)?;
-        finite("hull.com", &self.com)?;
+        crate::error::within_extent("hull.com", &self.com)?;
         let i = inertia_matrix(&self.inertia);
         if (i - i.transpose()).abs().max() > 1e-9 * i.abs().max() {
             return Err(VehicleError::param("hull.inertia", "must be symmetric"));

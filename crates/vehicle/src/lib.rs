@@ -78,7 +78,7 @@ pub mod study;
 pub mod vehicle_file;
 
 pub use driver::DriverInput;
-pub use error::VehicleError;
+pub use error::{VehicleError, MAX_EXTENT, MAX_ROLLING_RADIUS};
 pub use hull::HullParams;
 pub use loads::{EngineParams, GunParams};
 pub use manoeuvre::{Event, Manoeuvre, SpeedProfile};

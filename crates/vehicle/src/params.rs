@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{finite, VehicleError};
+use crate::error::VehicleError;
 use crate::hull::HullParams;
 use crate::loads::{EngineParams, GunParams};
 use crate::running_gear::{
@@ -52,7 +52,7 @@ impl VehicleParams {
             return Err(VehicleError::param("name", "must not be empty"));
         }
         self.hull.validate()?;
-        finite("driver_seat", &self.driver_seat)?;
+        crate::error::within_extent("driver_seat", &self.driver_seat)?;
         self.track.validate()?;
         if self.stations.len() < 2 || self.stations.len() > MAX_STATIONS_PER_SIDE {
             return Err(VehicleError::param(
@@ -66,10 +66,26 @@ impl VehicleParams {
         for (i, s) in self.stations.iter().enumerate() {
             s.validate(&format!("stations[{i}]"))?;
         }
-        finite("right_side_x_offset", &[self.right_side_x_offset])?;
+        crate::error::within_extent("right_side_x_offset", &[self.right_side_x_offset])?;
         self.front_wheel.validate("front_wheel")?;
         self.rear_wheel.validate("rear_wheel")?;
         self.sprocket.validate()?;
+        let wheels = self
+            .stations
+            .iter()
+            .map(|s| s.wheel_radius)
+            .chain([self.front_wheel.radius, self.rear_wheel.radius]);
+        if let Some(r) =
+            wheels.map(|r| r + self.track.shoe_thickness).find(|r| *r > crate::error::MAX_ROLLING_RADIUS)
+        {
+            return Err(VehicleError::param(
+                "track.shoe_thickness",
+                format!(
+                    "a wheel's radius plus the shoe's thickness is {r} m, over the largest rolling radius of {} m",
+                    crate::error::MAX_ROLLING_RADIUS
+                ),
+            ));
+        }
         self.tensioner.validate()?;
         if let Some(g) = &self.gun {
             g.validate()?;

@@ -383,6 +383,34 @@ fn divergence_is_reported_with_the_time() {
     assert!(text.contains("t = ") && text.contains("reduce the time step"), "{text}");
 }
 
+/// Sizes past any tracked vehicle are refused by name before they size the course's tables (a
+/// wheel of radius 1e308 overflowed the envelope's margin) or stall the equilibrium's solver (a
+/// gauge of 1e308 left the SVD turning for ever).
+/// A change that spoils one parameter of a preset.
+type Spoil = fn(&mut vehicle::VehicleParams);
+
+#[test]
+fn sizes_past_any_vehicle_name_the_field() {
+    let cases: [(&str, Spoil); 7] = [
+        ("stations[1].wheel_radius", |v| v.stations[1].wheel_radius = 1e308),
+        ("stations[0].wheel_radius", |v| v.stations[0].wheel_radius = vehicle::MAX_ROLLING_RADIUS * 1.01),
+        ("track.gauge", |v| v.track.gauge = 1e308),
+        ("track.shoe_thickness", |v| v.track.shoe_thickness = 1e308),
+        ("track.shoe_thickness", |v| v.track.shoe_thickness = vehicle::MAX_ROLLING_RADIUS - 0.2),
+        ("front_wheel.x", |v| v.front_wheel.x = -1e308),
+        ("driver_seat", |v| v.driver_seat[2] = vehicle::MAX_EXTENT + 1.0),
+    ];
+    for (field, spoil) in cases {
+        let mut v = presets::mbt();
+        spoil(&mut v);
+        let e = v.validate().unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+    for v in [presets::mbt(), presets::m113()] {
+        v.validate().unwrap();
+    }
+}
+
 #[test]
 fn bad_parameters_name_the_field() {
     let mut v = presets::mbt();

@@ -205,7 +205,7 @@ fn results_csv(table: &[(String, Column)]) -> String {
                 Column::Integer(v) => out.push_str(&v[i].to_string()),
                 Column::Float(v) => {
                     if let Some(x) = v[i] {
-                        super::run::outputs::write_number(&mut out, x);
+                        crate::number::write_number(&mut out, x);
                     }
                 }
                 Column::Text(v) => {

@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
 use proptest::sample::Index;
-use proptest::test_runner::{Config, TestCaseError};
+use proptest::test_runner::{Config, RngSeed, TestCaseError};
 
 /// Wall time one child may take before it counts as a hang and is killed. Generous: the suites
 /// run on two shared cores in the dev profile, where a `--check` takes well under a second.
@@ -27,14 +27,26 @@ pub const DEADLINE: Duration = Duration::from_secs(30);
 /// instead of swapping the shared machine to death.
 pub const MEMORY_LIMIT: u64 = 4 << 30;
 
+/// The inputs' seed unless `PROPTEST_RNG_SEED` names another (a number, or `random`): a merge gate
+/// must give the same verdict on the same commit, so the suites draw the same cases every time,
+/// and the hunt for new defects is a local run with other seeds.
+const SEED: u64 = 0x7472_6163_6b72_6964;
+
 /// Proptest settings of a suite: `cases` unless `PROPTEST_CASES` says otherwise (a longer local
-/// hunt: `PROPTEST_CASES=2000 cargo test -p trackride --test robust_scenario`). Shrinking is
-/// bounded, since every step is a process or two; nothing is persisted, so CI leaves no files
-/// (a failure prints the input, which then becomes a regular regression test).
+/// hunt: `PROPTEST_CASES=2000 PROPTEST_RNG_SEED=random cargo test -p trackride --test
+/// robust_scenario`). Shrinking is bounded, since every step is a process or two; nothing is
+/// persisted, so CI leaves no files (a failure prints the input, which then becomes a regular
+/// regression test).
 pub fn config(cases: u32) -> Config {
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(cases);
+    let rng_seed = match std::env::var("PROPTEST_RNG_SEED") {
+        Ok(v) if v == "random" => RngSeed::Random,
+        Ok(v) => RngSeed::Fixed(v.parse().expect("PROPTEST_RNG_SEED: a u64 or `random`")),
+        Err(_) => RngSeed::Fixed(SEED),
+    };
     Config {
         cases,
+        rng_seed,
         max_shrink_iters: 64,
         max_shrink_time: 60_000,
         failure_persistence: None,

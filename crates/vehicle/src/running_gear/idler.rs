@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::road_wheels::HullPose;
 use super::track_contact::TrackParams;
-use crate::error::{finite, positive, VehicleError};
+use crate::error::VehicleError;
 
 /// A hull-fixed wheel (idler or sprocket) on both tracks.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -27,9 +27,13 @@ pub struct HullWheelParams {
 
 impl HullWheelParams {
     pub fn validate(&self, field: &str) -> Result<(), VehicleError> {
-        finite(&format!("{field}.x"), &[self.x])?;
-        finite(&format!("{field}.z"), &[self.z])?;
-        positive(&format!("{field}.radius"), self.radius)?;
+        crate::error::within_extent(&format!("{field}.x"), &[self.x])?;
+        crate::error::within_extent(&format!("{field}.z"), &[self.z])?;
+        crate::error::positive_length(
+            &format!("{field}.radius"),
+            self.radius,
+            crate::error::MAX_ROLLING_RADIUS,
+        )?;
         crate::error::non_negative(&format!("{field}.mass"), self.mass)
     }
 }

@@ -120,9 +120,13 @@ pub struct RoadWheelStationParams {
 
 impl RoadWheelStationParams {
     pub fn validate(&self, field: &str) -> Result<(), VehicleError> {
-        crate::error::finite(&format!("{field}.pivot_x"), &[self.pivot_x])?;
-        crate::error::finite(&format!("{field}.pivot_z"), &[self.pivot_z])?;
-        positive(&format!("{field}.arm_length"), self.arm_length)?;
+        crate::error::within_extent(&format!("{field}.pivot_x"), &[self.pivot_x])?;
+        crate::error::within_extent(&format!("{field}.pivot_z"), &[self.pivot_z])?;
+        crate::error::positive_length(
+            &format!("{field}.arm_length"),
+            self.arm_length,
+            crate::error::MAX_EXTENT,
+        )?;
         if !self.static_arm_angle.is_finite() || self.static_arm_angle.abs() >= 1.2 {
             return Err(VehicleError::param(
                 format!("{field}.static_arm_angle"),
@@ -141,7 +145,11 @@ impl RoadWheelStationParams {
         self.rebound_stop.validate(&format!("{field}.rebound_stop"))?;
         positive(&format!("{field}.wheel_mass"), self.wheel_mass)?;
         non_negative(&format!("{field}.arm_mass"), self.arm_mass)?;
-        positive(&format!("{field}.wheel_radius"), self.wheel_radius)?;
+        crate::error::positive_length(
+            &format!("{field}.wheel_radius"),
+            self.wheel_radius,
+            crate::error::MAX_ROLLING_RADIUS,
+        )?;
         Ok(())
     }
 

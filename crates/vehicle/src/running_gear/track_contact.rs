@@ -13,7 +13,13 @@ use nalgebra::Vector3;
 use numerics::lanes::Lane;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{non_negative, positive, VehicleError};
+use crate::error::{non_negative, positive, VehicleError, MAX_EXTENT};
+
+/// m, the longest shoe pitch accepted: four times that of the heaviest tanks' shoes (about 0.2 m).
+const MAX_SHOE_PITCH: f64 = 1.0;
+
+/// m, the longest track loop accepted: once round a vehicle spanning twice [`MAX_EXTENT`].
+const MAX_LOOP_LENGTH: f64 = 4.0 * MAX_EXTENT;
 
 /// The track: geometry, pad compliance under each wheel, and grip on the ground.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -48,12 +54,12 @@ pub struct TrackParams {
 
 impl TrackParams {
     pub fn validate(&self) -> Result<(), VehicleError> {
-        positive("track.gauge", self.gauge)?;
+        crate::error::positive_length("track.gauge", self.gauge, MAX_EXTENT)?;
         positive("track.pad_stiffness", self.pad_stiffness)?;
         non_negative("track.pad_damping", self.pad_damping)?;
         non_negative("track.traction_coefficient", self.traction_coefficient)?;
         non_negative("track.side_slip_damping", self.side_slip_damping)?;
-        positive("track.shoe_pitch", self.shoe_pitch)?;
+        crate::error::positive_length("track.shoe_pitch", self.shoe_pitch, MAX_SHOE_PITCH)?;
         non_negative("track.shoe_mass", self.shoe_mass)?;
         if self.shoe_count < 4 {
             return Err(VehicleError::param(
@@ -62,6 +68,27 @@ impl TrackParams {
             ));
         }
         non_negative("track.shoe_thickness", self.shoe_thickness)?;
+        if self.shoe_thickness >= crate::error::MAX_ROLLING_RADIUS {
+            return Err(VehicleError::param(
+                "track.shoe_thickness",
+                format!(
+                    "must be under {} m, got {} m",
+                    crate::error::MAX_ROLLING_RADIUS,
+                    self.shoe_thickness
+                ),
+            ));
+        }
+        if self.loop_length() > MAX_LOOP_LENGTH {
+            return Err(VehicleError::param(
+                "track.shoe_count",
+                format!(
+                    "{} shoes of {} m make a loop of {} m, longer than {MAX_LOOP_LENGTH} m",
+                    self.shoe_count,
+                    self.shoe_pitch,
+                    self.loop_length()
+                ),
+            ));
+        }
         non_negative("track.shoe_joint_gap", self.shoe_joint_gap)?;
         if self.shoe_joint_gap >= self.shoe_pitch {
             return Err(VehicleError::param("track.shoe_joint_gap", "must be shorter than the shoe pitch"));

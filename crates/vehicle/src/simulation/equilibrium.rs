@@ -13,6 +13,10 @@ use crate::manoeuvre::Manoeuvre;
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE, MAX_WHEELS};
 use crate::running_gear::road_wheels::Arms;
 
+/// Sweeps of the SVD that fits the plane under the wheels (a few wheels by three unknowns
+/// converges in tens).
+const SVD_ITERATIONS: usize = 1000;
+
 impl Model {
     /// Sets the static stability angles from the equilibrium `st` (with `rates` evaluated there):
     /// the centre of mass `h` above the mean ground under the road wheels, tilted by atan(½ gauge / h)
@@ -92,9 +96,18 @@ impl Model {
         }
         let a = nalgebra::DMatrix::from_fn(n, 3, |i, j| [1.0, rows[i].0.x, rows[i].0.y][j]);
         let b = nalgebra::DVector::from_fn(n, |i, _| rows[i].1);
+        if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+            return Err(VehicleError::NoEquilibrium {
+                reason: "the wheels' positions or the ground under them are not finite".into(),
+            });
+        }
+        // nalgebra's SVD without an iteration cap never returns on some ill-scaled matrices
         let plane = a
             .clone()
-            .svd(true, true)
+            .try_svd(true, true, f64::EPSILON, SVD_ITERATIONS)
+            .ok_or_else(|| VehicleError::NoEquilibrium {
+                reason: "the plane under the wheels did not converge (an ill-scaled geometry)".into(),
+            })?
             .solve(&b, 1e-12)
             .map_err(|e| VehicleError::NoEquilibrium { reason: e.to_string() })?;
         let (roll0, pitch0) = (plane[2].atan(), -plane[1].atan());

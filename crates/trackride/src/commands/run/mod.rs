@@ -156,15 +156,31 @@ pub fn simulate(
         b.finish_and_clear();
     }
 
-    crate::output::write_json(&out.join("summary.json"), &summary)?;
-    plots.write_plots(out).context("writing plots")?;
-    writer.commit()?;
-    match kept.into_table(session.columns())? {
-        Some(table) => crate::report::write_run_report_of(out, &table, &summary),
-        None => crate::report::write_run_report(out),
-    }
-    .context("writing report.html")?;
+    // The plots and the report are drawn on the other core while this one waits for the
+    // timeseries writer; a report of a run too long to keep in memory reads the file back, so it
+    // waits for the file.
+    let table = kept.into_table(session.columns())?;
+    std::thread::scope(|scope| -> Result<()> {
+        let plotting = scope.spawn(|| plots.write_plots(out).context("writing plots"));
+        let reporting = table.map(|table| {
+            let summary = &summary;
+            scope.spawn(move || crate::report::write_run_report_of(out, &table, summary))
+        });
+        crate::output::write_json(&out.join("summary.json"), &summary)?;
+        writer.commit()?;
+        match reporting {
+            Some(job) => joined(job),
+            None => crate::report::write_run_report(out),
+        }
+        .context("writing report.html")?;
+        joined(plotting)
+    })?;
     Ok(summary)
+}
+
+/// The result of a scoped job; its panic goes on as this thread's.
+fn joined<T>(job: std::thread::ScopedJoinHandle<'_, T>) -> T {
+    job.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
 }
 
 /// Values of a run kept in memory for its report, so the page is drawn without reading the

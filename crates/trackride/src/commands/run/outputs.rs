@@ -5,51 +5,142 @@
 
 use std::io::Write;
 use std::path::Path;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
 
-use anyhow::{Context, Result};
+use anyhow::{anyhow, Context, Result};
 use scenario::columns::{PER_WHEEL, SEAT_CHANNELS, WHEEL_START};
 use scenario::SampleSink;
 
+use crate::number::write_number;
 use crate::output::{write_atomic, AtomicFile};
 use crate::plot::{render_svg, Chart, Envelope, Series};
 
-/// Streams rows into timeseries.csv. Numbers are written with Rust's shortest round-trip
-/// formatting, so the file reads back to the exact `f64` values and is identical between runs.
+/// Streams rows into timeseries.csv. Numbers are the shortest that read back to the exact `f64`
+/// values ([`write_number`]), so the file is identical between runs.
+///
+/// Formatting and writing take a thread of their own, fed batches of rows through a bounded
+/// queue, so the text is made on the other core while the model steps. The batches go round a
+/// fixed set of buffers (the writer hands each back once written), so the stepping loop allocates
+/// nothing, and a writer that falls behind holds the model back instead of filling memory.
 pub struct TimeseriesWriter {
-    file: AtomicFile,
     width: usize,
-    line: String,
+    /// Rows not yet handed to the writer, row after row.
+    batch: Vec<f64>,
+    to_writer: Option<SyncSender<Vec<f64>>>,
+    written: Receiver<Vec<f64>>,
+    writer: Option<JoinHandle<Result<AtomicFile>>>,
 }
+
+/// Rows in one batch handed to the writer thread.
+const BATCH_ROWS: usize = 512;
+
+/// Batches in circulation: one being filled, one being written, one queued between.
+const BATCHES: usize = 3;
 
 impl TimeseriesWriter {
     pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
         let mut file = AtomicFile::create(path)?;
         writeln!(file, "{}", columns.join(",")).context("writing timeseries.csv")?;
-        Ok(Self { file, width: columns.len(), line: String::with_capacity(32 * columns.len()) })
+        let width = columns.len();
+        let (to_writer, queued) = sync_channel::<Vec<f64>>(BATCHES);
+        let (hand_back, written) = sync_channel::<Vec<f64>>(BATCHES);
+        for _ in 1..BATCHES {
+            hand_back.send(Vec::with_capacity(BATCH_ROWS * width)).expect("the receiver is alive");
+        }
+        let writer = std::thread::Builder::new()
+            .name("timeseries.csv".into())
+            .spawn(move || -> Result<AtomicFile> {
+                let mut line = String::with_capacity(32 * width);
+                for mut batch in queued {
+                    for row in batch.chunks_exact(width) {
+                        format_row(&mut line, row);
+                        file.write_all(line.as_bytes()).context("writing timeseries.csv")?;
+                    }
+                    batch.clear();
+                    // the run may have ended (an error) and stopped taking buffers back
+                    let _ = hand_back.send(batch);
+                }
+                Ok(file)
+            })
+            .context("starting the timeseries.csv writer")?;
+        Ok(Self {
+            width,
+            batch: Vec::with_capacity(BATCH_ROWS * width),
+            to_writer: Some(to_writer),
+            written,
+            writer: Some(writer),
+        })
     }
 
-    /// Writes one row; contact columns are written as 0/1.
+    /// Queues one row; an error the writer met (a full disk) comes back here or at commit.
     pub fn write_row(&mut self, row: &[f64]) -> Result<()> {
         debug_assert_eq!(row.len(), self.width);
-        self.line.clear();
-        for (j, v) in row.iter().enumerate() {
-            if j > 0 {
-                self.line.push(',');
-            }
-            let is_contact = j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 2;
-            if is_contact {
-                self.line.push(if *v != 0.0 { '1' } else { '0' });
-            } else {
-                write_number(&mut self.line, *v);
-            }
+        self.batch.extend_from_slice(row);
+        if self.batch.len() >= BATCH_ROWS * self.width {
+            self.hand_over()?;
         }
-        self.line.push('\n');
-        self.file.write_all(self.line.as_bytes()).context("writing timeseries.csv")
+        Ok(())
     }
 
-    pub fn commit(self) -> Result<()> {
-        self.file.commit()
+    fn hand_over(&mut self) -> Result<()> {
+        let delivered = match (&self.to_writer, self.written.recv()) {
+            (Some(to_writer), Ok(empty)) => {
+                let full = std::mem::replace(&mut self.batch, empty);
+                to_writer.send(full).is_ok()
+            }
+            _ => false,
+        };
+        if delivered {
+            Ok(())
+        } else {
+            // the writer stopped: its error says why
+            Err(self.finish().err().unwrap_or_else(|| anyhow!("the timeseries.csv writer stopped")))
+        }
     }
+
+    /// Hands over what is left and waits for the writer.
+    fn finish(&mut self) -> Result<AtomicFile> {
+        if let Some(to_writer) = self.to_writer.take() {
+            if !self.batch.is_empty() {
+                let _ = to_writer.send(std::mem::take(&mut self.batch));
+            }
+        }
+        let writer =
+            self.writer.take().ok_or_else(|| anyhow!("the timeseries.csv writer already stopped"))?;
+        writer.join().map_err(|_| anyhow!("the timeseries.csv writer panicked"))?
+    }
+
+    pub fn commit(mut self) -> Result<()> {
+        self.finish()?.commit()
+    }
+}
+
+impl Drop for TimeseriesWriter {
+    /// Uncommitted (a failed run), the writer is waited for so that its temporary file is gone
+    /// before the process ends.
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            let _ = self.finish();
+        }
+    }
+}
+
+/// One line of timeseries.csv; contact columns are written as 0/1.
+fn format_row(line: &mut String, row: &[f64]) {
+    line.clear();
+    for (j, v) in row.iter().enumerate() {
+        if j > 0 {
+            line.push(',');
+        }
+        let is_contact = j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 2;
+        if is_contact {
+            line.push(if *v != 0.0 { '1' } else { '0' });
+        } else {
+            write_number(line, *v);
+        }
+    }
+    line.push('\n');
 }
 
 /// The timeseries file of a run.
@@ -97,21 +188,6 @@ impl SampleSink for PlotRecorder {
             env.push(t, row[*j]);
         }
         Ok(())
-    }
-}
-
-/// Appends `v` in the shortest form that reads back to the same `f64`: plain decimals for
-/// magnitudes from 1e-4 to 1e15, exponent form (`1.5e-7`) outside, so tiny values do not spell
-/// out dozens of zeros.
-pub fn write_number(out: &mut String, v: f64) {
-    use std::fmt::Write as _;
-    let magnitude = v.abs();
-    if v == 0.0 {
-        out.push('0');
-    } else if (1e-4..1e15).contains(&magnitude) {
-        let _ = write!(out, "{v}");
-    } else {
-        let _ = write!(out, "{v:e}");
     }
 }
 
@@ -218,20 +294,5 @@ impl PlotRecorder {
         ];
         write_atomic(&dir.join("wheels.svg"), render_svg(&wheels, 1000, 320)?.as_bytes())?;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_round_trip_and_stay_short() {
-        for v in [0.0, -0.0, 1.0, -2.5e-7, 9.81, 1e-4, 123456.789, 3e20, f64::MIN_POSITIVE, 1.0 / 3.0] {
-            let mut s = String::new();
-            write_number(&mut s, v);
-            assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
-            assert!(s.len() <= 24, "{s}");
-        }
     }
 }

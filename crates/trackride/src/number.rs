@@ -1,0 +1,218 @@
+//! Numbers in the text files a run writes (timeseries.csv, a sweep's results.csv): the shortest
+//! decimal that reads back to the same `f64`, laid out as Rust's `Display` does (plain decimals for
+//! magnitudes from 1e-4 to 1e15, `LowerExp` outside), so a file is identical between runs and
+//! reads back exactly.
+//!
+//! The digits come from Ryū (the `ryu` crate), which finds the same shortest, closest digit string
+//! as the standard library's Grisu-with-Dragon fallback (but for exact ties, see the tests) at a
+//! fraction of its cost: the formatting
+//! machinery of `core::fmt` spent about 800 instructions a value, most of a default run's time.
+
+/// Appends `v` in the shortest form that reads back to the same `f64` (see the module docs);
+/// zero of either sign is `0`.
+pub fn write_number(out: &mut String, v: f64) {
+    if v == 0.0 {
+        out.push('0');
+        return;
+    }
+    if !v.is_finite() {
+        use std::fmt::Write as _;
+        let _ = write!(out, "{v}");
+        return;
+    }
+    let mut buffer = ryu::Buffer::new();
+    let shortest = buffer.format_finite(v);
+    let plain = (1e-4..1e15).contains(&v.abs());
+    // Ryū lays out as wanted but for the integers' `.0` and the bands 1e-5..1e-4 and 1e15..1e16,
+    // which it writes plain; only those are taken apart and laid out again.
+    let bytes = shortest.as_bytes();
+    // an exponent is at most `e-324`: only the tail needs looking at
+    let exponent = bytes[bytes.len().saturating_sub(5)..].contains(&b'e');
+    if plain != exponent {
+        out.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
+        return;
+    }
+    let (digits, point) = Digits::parse(shortest);
+    if v < 0.0 {
+        out.push('-');
+    }
+    if plain {
+        digits.write_plain(out, point);
+    } else {
+        digits.write_exponent(out, point);
+    }
+}
+
+/// The significant digits of a shortest representation, without leading or trailing zeros.
+struct Digits {
+    bytes: [u8; 24],
+    len: usize,
+}
+
+impl Digits {
+    /// Splits Ryū's text (`1.25e-7`, `0.001`, `12.5`, `3.0`, `1e16`, with or without a sign) into
+    /// its digits and the decimal point's position: the value is `0.d₁d₂… × 10^point`.
+    fn parse(text: &str) -> (Self, i32) {
+        let text = text.trim_start_matches('-');
+        let (mantissa, exponent) = match text.split_once('e') {
+            Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+            None => (text, 0),
+        };
+        let (whole, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+        let mut point = whole.len() as i32 + exponent;
+        let mut digits = Digits { bytes: [0; 24], len: 0 };
+        let mut leading = true;
+        for &b in whole.as_bytes().iter().chain(fraction.as_bytes()) {
+            if leading && b == b'0' {
+                point -= 1;
+                continue;
+            }
+            leading = false;
+            if digits.len < digits.bytes.len() {
+                digits.bytes[digits.len] = b;
+                digits.len += 1;
+            }
+        }
+        while digits.len > 1 && digits.bytes[digits.len - 1] == b'0' {
+            digits.len -= 1;
+        }
+        (digits, point)
+    }
+
+    fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("0")
+    }
+
+    /// `0.000ddd`, `dd.ddd` or `ddd000`.
+    fn write_plain(&self, out: &mut String, point: i32) {
+        let digits = self.as_str();
+        if point <= 0 {
+            out.push_str("0.");
+            for _ in 0..-point {
+                out.push('0');
+            }
+            out.push_str(digits);
+        } else if (point as usize) < digits.len() {
+            let (whole, fraction) = digits.split_at(point as usize);
+            out.push_str(whole);
+            out.push('.');
+            out.push_str(fraction);
+        } else {
+            out.push_str(digits);
+            for _ in digits.len()..point as usize {
+                out.push('0');
+            }
+        }
+    }
+
+    /// `d.ddde-7` or `de16`.
+    fn write_exponent(&self, out: &mut String, point: i32) {
+        use std::fmt::Write as _;
+        let digits = self.as_str();
+        out.push_str(&digits[..1]);
+        if digits.len() > 1 {
+            out.push('.');
+            out.push_str(&digits[1..]);
+        }
+        let _ = write!(out, "e{}", point - 1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The layout the files have always had, by the standard library's own formatting.
+    fn by_std(v: f64) -> String {
+        if v == 0.0 {
+            "0".to_string()
+        } else if (1e-4..1e15).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        }
+    }
+
+    fn by_ryu(v: f64) -> String {
+        let mut s = String::new();
+        write_number(&mut s, v);
+        s
+    }
+
+    #[test]
+    fn numbers_round_trip_and_stay_short() {
+        for v in [0.0, -0.0, 1.0, -2.5e-7, 9.81, 1e-4, 123456.789, 3e20, f64::MIN_POSITIVE, 1.0 / 3.0] {
+            let s = by_ryu(v);
+            assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
+            assert!(s.len() <= 24, "{s}");
+        }
+    }
+
+    #[test]
+    fn edges_of_the_layout_match_the_standard_library() {
+        let edges = [
+            1e-4,
+            0.99999999999999e-4,
+            1e15,
+            999999999999999.9,
+            1e16,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            0.1,
+            0.3,
+            100.0,
+            1e14,
+            123.0,
+            1.5e-7,
+            2.0f64.powi(60),
+            f64::EPSILON,
+            -7.0e22,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for v in edges {
+            assert_eq!(by_ryu(v), by_std(v), "{v:?}");
+            assert_eq!(by_ryu(-v), by_std(-v), "{:?}", -v);
+        }
+    }
+
+    /// `v` written as the standard library writes it, or, where the exact value lies half way
+    /// between two shortest decimals (755400863784801.25: .2 or .3), the other one of them: Ryū
+    /// (like Python's `repr`) takes the even digit, the standard library rounds half up. Either
+    /// reads back to `v`.
+    fn assert_same_or_tie(v: f64) {
+        let (ours, std) = (by_ryu(v), by_std(v));
+        if ours == std {
+            return;
+        }
+        let what = format!("{:?}: {ours} against {std}", v.to_bits());
+        assert_eq!(ours.parse::<f64>().unwrap(), v, "{what}");
+        assert_eq!(ours.len(), std.len(), "{what}");
+        let differing: Vec<usize> =
+            ours.bytes().zip(std.bytes()).enumerate().filter(|(_, (a, b))| a != b).map(|(i, _)| i).collect();
+        let last_digit = ours.find('e').unwrap_or(ours.len()) - 1;
+        assert_eq!(differing, [last_digit], "{what}");
+        let (a, b) = (ours.as_bytes()[last_digit], std.as_bytes()[last_digit]);
+        assert!(a % 2 == 0 && b == a + 1, "{what}");
+    }
+
+    /// Every bit pattern class: uniform bits cover all exponents, the scaled draws the values a
+    /// run writes (metres, radians, m/s², N); each must equal the standard library's text.
+    #[test]
+    fn random_values_match_the_standard_library() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..200_000 {
+            let bits = f64::from_bits(rng.random::<u64>());
+            let scaled = rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-8..9));
+            let rounded = (scaled * 1e3).round() / 1e3;
+            for v in [bits, scaled, rounded] {
+                if v.is_finite() {
+                    assert_same_or_tie(v);
+                }
+            }
+        }
+    }
+}
