@@ -14,17 +14,24 @@ use crate::{Error, Result};
 /// Builds the simulation of a checked scenario. Everything the scenario asks for that the model
 /// refuses (a parameter, a step, a terrain file line) is a usage error naming the key.
 pub fn build(loaded: &Loaded) -> Result<Box<dyn Ride>> {
-    let (sim, params) = simulation(loaded)?;
-    Ok(Box::new(VehicleRide::new(sim, params)))
+    let params = vehicle_params(loaded)?;
+    let course = crate::course::build(loaded, params.track.gauge)?;
+    let sim = simulation_on(loaded, &params, course.clone())?;
+    Ok(Box::new(VehicleRide::new(sim, params, course)))
 }
 
 /// The vehicle simulation of a checked scenario, with the vehicle parameters it was built from
 /// (the live mode drives the same model).
 pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
-    let name = &loaded.name;
-    let sc = &loaded.scenario;
     let params = vehicle_params(loaded)?;
     let ground = crate::course::build(loaded, params.track.gauge)?;
+    Ok((simulation_on(loaded, &params, ground)?, params))
+}
+
+/// The simulation of `params` on `ground` as the scenario drives it.
+fn simulation_on(loaded: &Loaded, params: &VehicleParams, ground: terrain::Profile) -> Result<Simulation> {
+    let name = &loaded.name;
+    let sc = &loaded.scenario;
     let settings = StepSettings {
         shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
         ..StepSettings::new(sc.dt)
@@ -37,7 +44,7 @@ pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
         settings,
     )
     .map_err(|e| Error::invalid(describe_build_error(name, &e)))?;
-    Ok((sim, params))
+    Ok(sim)
 }
 
 /// The preset or vehicle file (read relative to the scenario file) with the `[vehicle]`
@@ -156,21 +163,28 @@ pub trait Ride: Send {
     fn fill_row(&self, row: &mut [f64]);
     /// The vehicle's parameters for summary.json.
     fn vehicle_json(&self) -> Value;
+    /// The vehicle and the course it drives, as built (the 3D view draws them); `None` for a
+    /// ride of no vehicle of the vehicle crate.
+    fn built(&self) -> Option<(&VehicleParams, &terrain::Profile)> {
+        None
+    }
 }
 
 /// [`Ride`] over the vehicle crate's simulation.
 pub struct VehicleRide {
     sim: Simulation,
     params: VehicleParams,
+    course: terrain::Profile,
     labels: Vec<String>,
 }
 
 impl VehicleRide {
-    pub fn new(sim: Simulation, params: VehicleParams) -> Self {
+    /// The ride of `sim`, built from `params` on `course`.
+    pub fn new(sim: Simulation, params: VehicleParams, course: terrain::Profile) -> Self {
         let per_side = sim.wheel_count() / 2;
         let labels =
             (0..sim.wheel_count()).map(|i| columns::wheel_label(i < per_side, i % per_side)).collect();
-        Self { sim, params, labels }
+        Self { sim, params, course, labels }
     }
 }
 
@@ -221,5 +235,9 @@ impl Ride for VehicleRide {
 
     fn vehicle_json(&self) -> Value {
         serde_json::to_value(&self.params).unwrap_or(Value::Null)
+    }
+
+    fn built(&self) -> Option<(&VehicleParams, &terrain::Profile)> {
+        Some((&self.params, &self.course))
     }
 }

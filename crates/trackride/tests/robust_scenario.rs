@@ -191,3 +191,20 @@ fn regressions_found_by_the_suites_are_refused_in_one_line() {
         }
     }
 }
+
+/// A vehicle of 1e-300 kg passes the checks and is thrown off the course; the 3D view's terrain
+/// strip over that span once overflowed its sample count (panic). The run ends normally or in one
+/// line.
+#[test]
+fn a_feather_weight_vehicle_runs_or_fails_in_one_line() {
+    let (_, base) = TINY.iter().find(|(name, _)| *name == "tiny-obstacles.toml").unwrap();
+    let text = base.replace("mass = 45000", "mass = 1e-300");
+    assert_ne!(&text, base);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.toml"), &text).unwrap();
+    let out = trackride(dir.path(), &["run", "s.toml", "--out", "out", "--quiet"], "mass 1e-300").unwrap();
+    match verdict(&out, true, "mass 1e-300").unwrap() {
+        Verdict::Ran => {}
+        _ => assert_no_files(&dir.path().join("out"), "mass 1e-300").unwrap(),
+    }
+}

@@ -153,6 +153,9 @@ pub fn equivalent_box(mass: f64, inertia: &[[f64; 3]; 3]) -> [f64; 3] {
     [(half_sum - a).max(0.0).sqrt(), (half_sum - b).max(0.0).sqrt(), (half_sum - c).max(0.0).sqrt()]
 }
 
+/// Samples a driven span is counted in at most, before it is thinned to [`MAX_TERRAIN_SAMPLES`].
+const MAX_SPAN_SAMPLES: f64 = 1e15;
+
 /// The terrain under both track lines over the driven section: elevations (m) at path distance
 /// `s0 + i·ds`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -171,10 +174,13 @@ impl TerrainStrip {
         let start = from - TERRAIN_MARGIN;
         let end = (to + TERRAIN_MARGIN).max(start);
         let spacing = left.spacing();
-        let wanted = ((end - start) / spacing).floor() as usize + 1;
+        // a hull thrown off (a feather-weight vehicle) drives a span no strip could hold: the
+        // counts are capped before they become integers
+        let count = |span: f64, step: f64| (span / step).floor().min(MAX_SPAN_SAMPLES) as usize + 1;
+        let wanted = count(end - start, spacing);
         let thin = wanted.div_ceil(MAX_TERRAIN_SAMPLES).max(1);
         let ds = spacing * thin as f64;
-        let n = ((end - start) / ds).floor() as usize + 1;
+        let n = count(end - start, ds).min(MAX_TERRAIN_SAMPLES + 1);
         // rounded to 0.1 mm: finer than the track sees, and view-meta.json stays small
         let round = |z: f64| (z * 1e4).round() / 1e4;
         let line = |track: &terrain::TrackProfile| {
@@ -607,18 +613,28 @@ fn platform_from_dir(dir: &Path, stride: usize) -> Result<Option<PlatformFrames>
 }
 
 /// Writes view-meta.json and view.html of a finished run into `dir`, from the run's thinned rows
-/// and, when it was cued, the cueing's poses and legs.
+/// and, when it was cued, the cueing's poses and legs. `built` is the vehicle and course the run
+/// drove, when the session has them; otherwise they are built again from the scenario.
 pub fn write_run_view(
     dir: &Path,
     loaded: &scenario::Loaded,
+    built: Option<(&vehicle::VehicleParams, &terrain::Profile)>,
     frames: &Frames,
     cued: Option<&crate::commands::cue::CueSummary>,
 ) -> Result<()> {
     use scenario::{course, model};
-    let params = model::vehicle_params(loaded)?;
-    // the same course the run drove: built from the same keys and seed
-    let profile = course::build(loaded, params.track.gauge)?;
-    let meta = Meta::of_run(loaded, &params, &profile, frames.s_range());
+    let rebuilt;
+    let (params, profile) = match built {
+        Some(built) => built,
+        None => {
+            let params = model::vehicle_params(loaded)?;
+            // the same course the run drove: built from the same keys and seed
+            let profile = course::build(loaded, params.track.gauge)?;
+            rebuilt = (params, profile);
+            (&rebuilt.0, &rebuilt.1)
+        }
+    };
+    let meta = Meta::of_run(loaded, params, profile, frames.s_range());
     let meta_value = write_meta(dir, &meta)?;
     let platform = match cued {
         Some(c) => {
@@ -653,6 +669,21 @@ mod tests {
         let inertia = [[i(w, h), 0.0, 0.0], [0.0, i(l, h), 0.0], [0.0, 0.0, i(l, w)]];
         let [l2, w2, h2] = equivalent_box(m, &inertia);
         assert!((l2 - l).abs() < 1e-12 && (w2 - w).abs() < 1e-12 && (h2 - h).abs() < 1e-12);
+    }
+
+    /// A hull thrown off to s = 1e300 (a vehicle of 1e-300 kg drove there) once overflowed the
+    /// sample count; the strip stays bounded and starts where the drive did.
+    #[test]
+    fn a_strip_over_an_absurd_span_stays_bounded() {
+        let profile = terrain::Profile::flat(2.9, 100.0);
+        for to in [1e300, f64::MAX] {
+            let strip = TerrainStrip::of(&profile, 0.0, to);
+            assert!(strip.left.len() <= MAX_TERRAIN_SAMPLES + 1, "{}", strip.left.len());
+            assert_eq!(strip.s0, -TERRAIN_MARGIN);
+        }
+        let normal = TerrainStrip::of(&profile, 0.0, 50.0);
+        let expected = ((50.0 + 2.0 * TERRAIN_MARGIN) / profile.left.spacing()).floor() as usize + 1;
+        assert_eq!(normal.left.len(), expected);
     }
 
     #[test]

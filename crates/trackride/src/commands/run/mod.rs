@@ -74,12 +74,16 @@ pub fn run(args: Args) -> Result<()> {
     prepare_out_dir(&args.out)?;
     let started = Instant::now();
     let mut frames = crate::view::Frames::new(session.columns(), timing.output_rate)?;
-    let summary = simulate(&mut session, &args.out, format, args.quiet, Some(&mut frames))?;
-    let cued = match &args.platform {
-        Some(name) => Some(crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?),
-        None => None,
+    let summary = match &args.platform {
+        None => simulate(&mut session, &args.out, format, args.quiet, View::Draw(&mut frames))?,
+        Some(name) => {
+            // the view shows the platform's cued motion, which needs the finished timeseries
+            let summary = simulate(&mut session, &args.out, format, args.quiet, View::Record(&mut frames))?;
+            let cued = crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?;
+            crate::view::write_run_view(&args.out, &loaded, session.ride().built(), &frames, Some(&cued))?;
+            summary
+        }
     };
-    crate::view::write_run_view(&args.out, &loaded, &frames, cued.as_ref())?;
     if !args.quiet {
         let wall = started.elapsed().as_secs_f64();
         let seat = &summary["seat"];
@@ -112,14 +116,24 @@ fn prepare_out_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| usage(format!("--out: cannot create '{}': {e}", out.display())))
 }
 
+/// What [`simulate`] does with the 3D view of the run.
+pub enum View<'a> {
+    /// No view.
+    Skip,
+    /// Every row goes into the frames; the caller draws the view.
+    Record(&'a mut crate::view::Frames),
+    /// Every row goes into the frames, and the view is drawn with the other outputs.
+    Draw(&'a mut crate::view::Frames),
+}
+
 /// Steps the session to its end, writing timeseries.csv, summary.json, the plots and the report
-/// into `out`, and handing every row to `view` when given. Returns the summary.
+/// into `out`, and the 3D view as `view` says. Returns the summary.
 pub fn simulate(
     session: &mut Session,
     out: &Path,
     format: Format,
     quiet: bool,
-    view: Option<&mut crate::view::Frames>,
+    mut view: View<'_>,
 ) -> Result<Value> {
     let timing = session.timing();
     let mut writer = match format {
@@ -147,11 +161,17 @@ pub fn simulate(
     };
     let summary = {
         let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut writer, &mut plots, &mut kept];
-        if let Some(v) = view {
-            sinks.push(v);
+        match &mut view {
+            View::Record(frames) | View::Draw(frames) => sinks.push(&mut **frames),
+            View::Skip => {}
         }
         session.run_with_summary(&mut sinks, &mut progress)?
     };
+    let drawn = match view {
+        View::Draw(frames) => Some(&*frames),
+        View::Record(_) | View::Skip => None,
+    };
+    let (loaded, built) = (session.loaded(), session.ride().built());
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -162,6 +182,8 @@ pub fn simulate(
     let table = kept.into_table(session.columns())?;
     std::thread::scope(|scope| -> Result<()> {
         let plotting = scope.spawn(|| plots.write_plots(out).context("writing plots"));
+        let viewing = drawn
+            .map(|frames| scope.spawn(move || crate::view::write_run_view(out, loaded, built, frames, None)));
         let reporting = table.map(|table| {
             let summary = &summary;
             scope.spawn(move || crate::report::write_run_report_of(out, &table, summary))
@@ -173,6 +195,9 @@ pub fn simulate(
             None => crate::report::write_run_report(out),
         }
         .context("writing report.html")?;
+        if let Some(job) = viewing {
+            joined(job)?;
+        }
         joined(plotting)
     })?;
     Ok(summary)
@@ -265,7 +290,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let ride = Synthetic { step: 0, dt: 0.001, fail_at: None };
         let mut session = Session::with_ride(loaded, Box::new(ride));
-        let summary = simulate(&mut session, dir.path(), Format::Csv, true, None).unwrap();
+        let summary = simulate(&mut session, dir.path(), Format::Csv, true, View::Skip).unwrap();
         let table = crate::table::Table::read(&dir.path().join("timeseries.csv")).unwrap();
         let t = table.column("timeseries.csv", "t").unwrap();
         assert_eq!(t.len(), 251);
@@ -284,7 +309,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let ride = Synthetic { step: 0, dt: 0.001, fail_at: Some(321) };
         let mut session = Session::with_ride(loaded, Box::new(ride));
-        let err = simulate(&mut session, dir.path(), Format::Csv, true, None).unwrap_err().to_string();
+        let err = simulate(&mut session, dir.path(), Format::Csv, true, View::Skip).unwrap_err().to_string();
         assert!(
             err.contains("t = 0.321") && err.contains("hull energy ran away") && err.contains("smaller dt"),
             "{err}"
