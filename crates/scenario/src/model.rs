@@ -3,7 +3,9 @@
 //! loop drives.
 
 use serde_json::Value;
-use vehicle::{Event, Manoeuvre, Simulation, SpeedProfile, StepSettings, VehicleError, VehicleParams};
+use vehicle::{
+    DriverInput, Event, Manoeuvre, Simulation, SpeedProfile, StepSettings, VehicleError, VehicleParams,
+};
 
 use crate::columns::{self, PER_WHEEL, WHEEL_START};
 use crate::schema::{
@@ -15,7 +17,20 @@ use crate::{Error, Result};
 /// refuses (a parameter, a step, a terrain file line) is a usage error naming the key.
 pub fn build(loaded: &Loaded) -> Result<Box<dyn Ride>> {
     let (sim, params) = simulation(loaded)?;
-    Ok(Box::new(VehicleRide::new(sim, params)))
+    let aim = aim(&loaded.scenario, params.hull.com);
+    Ok(Box::new(VehicleRide::new(sim, params).with_aim(aim)))
+}
+
+/// rad, turret azimuth and gun elevation a trigger fires at (the live mode's control packet, the
+/// FMU's `fire` input): the scenario's first `fire` event's, else straight ahead and level.
+pub fn aim(sc: &Scenario, com: [f64; 3]) -> (f64, f64) {
+    events(sc, com)
+        .iter()
+        .find_map(|e| match *e {
+            Event::Fire { turret_azimuth, gun_elevation, .. } => Some((turret_azimuth, gun_elevation)),
+            _ => None,
+        })
+        .unwrap_or((0.0, 0.0))
 }
 
 /// The vehicle simulation of a checked scenario, with the vehicle parameters it was built from
@@ -156,13 +171,41 @@ pub trait Ride: Send {
     fn fill_row(&self, row: &mut [f64]);
     /// The vehicle's parameters for summary.json.
     fn vehicle_json(&self) -> Value;
+
+    /// Drives by the driver's pedals and steering from the next step on (`Some`, in the ranges
+    /// of [`DriverInput`]), or hands the driving back to the scenario's manoeuvre (`None`).
+    fn set_driver(&mut self, _input: Option<DriverInput>) -> std::result::Result<(), String> {
+        Err("this model takes no driver inputs".to_string())
+    }
+    /// Replaces the manoeuvre's speed profile by a constant target (m/s, >= 0) from the next step
+    /// on; `None` returns to the profile.
+    fn set_speed_command(&mut self, _speed: Option<f64>) -> std::result::Result<(), String> {
+        Err("this model takes no speed command".to_string())
+    }
+    /// Whether the vehicle has a gun for [`Self::fire`].
+    fn has_gun(&self) -> bool {
+        false
+    }
+    /// Fires the gun now at the scenario's aim ([`aim`]), as a `fire` event at this instant does;
+    /// `Ok(false)` while it reloads. An error if the vehicle has no gun.
+    fn fire(&mut self) -> std::result::Result<bool, String> {
+        Err("this vehicle has no gun".to_string())
+    }
+    /// A copy of the ride in its current state (a co-simulation's saved state), when copying is
+    /// supported.
+    fn boxed_clone(&self) -> Option<Box<dyn Ride>> {
+        None
+    }
 }
 
 /// [`Ride`] over the vehicle crate's simulation.
+#[derive(Clone)]
 pub struct VehicleRide {
     sim: Simulation,
     params: VehicleParams,
     labels: Vec<String>,
+    /// rad, turret azimuth and gun elevation [`Ride::fire`] fires at.
+    aim: (f64, f64),
 }
 
 impl VehicleRide {
@@ -170,7 +213,13 @@ impl VehicleRide {
         let per_side = sim.wheel_count() / 2;
         let labels =
             (0..sim.wheel_count()).map(|i| columns::wheel_label(i < per_side, i % per_side)).collect();
-        Self { sim, params, labels }
+        Self { sim, params, labels, aim: (0.0, 0.0) }
+    }
+
+    /// Fires at `aim` (rad, turret azimuth and gun elevation) on [`Ride::fire`].
+    pub fn with_aim(mut self, aim: (f64, f64)) -> Self {
+        self.aim = aim;
+        self
     }
 }
 
@@ -221,5 +270,31 @@ impl Ride for VehicleRide {
 
     fn vehicle_json(&self) -> Value {
         serde_json::to_value(&self.params).unwrap_or(Value::Null)
+    }
+
+    fn set_driver(&mut self, input: Option<DriverInput>) -> std::result::Result<(), String> {
+        match input {
+            Some(input) => self.sim.set_driver(input).map_err(|e| e.to_string()),
+            None => {
+                self.sim.release_driver();
+                Ok(())
+            }
+        }
+    }
+
+    fn set_speed_command(&mut self, speed: Option<f64>) -> std::result::Result<(), String> {
+        self.sim.set_speed_command(speed).map_err(|e| e.to_string())
+    }
+
+    fn has_gun(&self) -> bool {
+        self.params.gun.is_some()
+    }
+
+    fn fire(&mut self) -> std::result::Result<bool, String> {
+        self.sim.fire(self.aim.0, self.aim.1).map_err(|e| e.to_string())
+    }
+
+    fn boxed_clone(&self) -> Option<Box<dyn Ride>> {
+        Some(Box::new(self.clone()))
     }
 }

@@ -1,7 +1,9 @@
 //! The one way a scenario is stepped: a [`Session`] owns the built model, advances it step by step
 //! to the scenario's end and hands every output row (one at t = 0, then one every `decimation`
 //! steps) to the sinks it is given: the CLI's timeseries writer and plots, the recorder behind
-//! summary.json, the ride-limit search's criterion, the Python package's arrays.
+//! summary.json, the ride-limit search's criterion, the Python package's arrays. The FMU steps
+//! the same session a communication step at a time ([`Session::advance`]), with the same
+//! per-step body ([`Session::step_once`]).
 //!
 //! A step that fails, or a row with a non-finite value, ends the run with the time it happened and
 //! what to change.
@@ -31,6 +33,8 @@ pub struct Session {
     timing: Timing,
     columns: Vec<String>,
     row: Vec<f64>,
+    /// Steps taken so far (the step number failures name).
+    steps_done: u64,
 }
 
 impl Session {
@@ -45,7 +49,7 @@ impl Session {
         let timing = loaded.scenario.timing();
         let columns = columns::columns(&ride.wheel_labels());
         let row = vec![0.0; columns.len()];
-        Self { loaded, ride, timing, columns, row }
+        Self { loaded, ride, timing, columns, row, steps_done: 0 }
     }
 
     pub fn loaded(&self) -> &Loaded {
@@ -82,32 +86,12 @@ impl Session {
         sinks: &mut [&mut dyn SampleSink],
         progress: &mut dyn FnMut(u64),
     ) -> Result<()> {
-        let dt = self.loaded.scenario.dt;
-        self.ride.fill_row(&mut self.row);
+        self.fill_row();
         hand_out(recorder.as_deref_mut(), sinks, &self.row)?;
         for step in 1..=self.timing.steps {
-            self.ride.step().map_err(|e| {
-                // the model's own advice (a step size, an overturn's cause) stands; otherwise the step
-                let advice = if e.contains("dt") || self.ride.overturned() {
-                    String::new()
-                } else {
-                    format!("; try a smaller dt (now {dt} s)")
-                };
-                Error::failed(format!(
-                    "simulation failed at t = {:.6} s (step {step}): {e}{advice}",
-                    self.ride.time()
-                ))
-            })?;
-            if step % self.timing.decimation == 0 {
-                self.ride.fill_row(&mut self.row);
-                if let Some(j) = self.row.iter().position(|v| !v.is_finite()) {
-                    return Err(Error::failed(format!(
-                        "simulation failed at t = {:.6} s (step {step}): {} is {}; try a smaller dt (now {dt} s)",
-                        self.ride.time(),
-                        self.columns[j],
-                        self.row[j],
-                    )));
-                }
+            let row_due = step % self.timing.decimation == 0;
+            self.step_once(row_due)?;
+            if row_due {
                 hand_out(recorder.as_deref_mut(), sinks, &self.row)?;
             }
             if step % PROGRESS_EVERY == 0 {
@@ -115,6 +99,77 @@ impl Session {
             }
         }
         Ok(())
+    }
+
+    /// One step: the ride stepped, a failure reported with the time, the step number and what to
+    /// change; with `fill_row`, the row of the new state filled and checked (a non-finite value
+    /// fails the same way). The body of every run's loop and of the FMU's communication steps.
+    pub fn step_once(&mut self, fill_row: bool) -> Result<()> {
+        let dt = self.loaded.scenario.dt;
+        let step = self.steps_done + 1;
+        self.ride.step().map_err(|e| {
+            // the model's own advice (a step size, an overturn's cause) stands; otherwise the step
+            let advice = if e.contains("dt") || self.ride.overturned() {
+                String::new()
+            } else {
+                format!("; try a smaller dt (now {dt} s)")
+            };
+            Error::failed(format!(
+                "simulation failed at t = {:.6} s (step {step}): {e}{advice}",
+                self.ride.time()
+            ))
+        })?;
+        self.steps_done = step;
+        if fill_row {
+            self.ride.fill_row(&mut self.row);
+            if let Some(j) = self.row.iter().position(|v| !v.is_finite()) {
+                return Err(Error::failed(format!(
+                    "simulation failed at t = {:.6} s (step {step}): {} is {}; try a smaller dt (now {dt} s)",
+                    self.ride.time(),
+                    self.columns[j],
+                    self.row[j],
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// `n` steps (at least one), the row filled and checked after the last: a co-simulation's
+    /// communication step of `n`·dt. Returns the row.
+    pub fn advance(&mut self, n: u64) -> Result<&[f64]> {
+        for i in 1..=n {
+            self.step_once(i == n)?;
+        }
+        Ok(&self.row)
+    }
+
+    /// Fills the row from the ride's current state (the row at t = 0 before the first step).
+    pub fn fill_row(&mut self) -> &[f64] {
+        self.ride.fill_row(&mut self.row);
+        &self.row
+    }
+
+    /// Steps taken so far.
+    pub fn steps_done(&self) -> u64 {
+        self.steps_done
+    }
+
+    /// The ride, to set its run-time inputs (driver, speed command, trigger) between steps.
+    pub fn ride_mut(&mut self) -> &mut dyn Ride {
+        self.ride.as_mut()
+    }
+
+    /// A copy of the session in its current state, when its ride can be copied
+    /// ([`Ride::boxed_clone`]).
+    pub fn try_clone(&self) -> Option<Session> {
+        Some(Session {
+            loaded: self.loaded.clone(),
+            ride: self.ride.boxed_clone()?,
+            timing: self.timing,
+            columns: self.columns.clone(),
+            row: self.row.clone(),
+            steps_done: self.steps_done,
+        })
     }
 
     /// [`Self::run`] with the recorder of summary.json fed too; returns the summary.
@@ -163,5 +218,81 @@ impl SampleSink for ColumnRecorder {
             column.push(*value);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+
+    const BUMP: &str = "duration = 2.0\ndt = 0.001\noutput_rate = 500\n[vehicle]\npreset = \"m113\"\n\
+        [terrain]\ntype = \"flat\"\n[[terrain.obstacles]]\ntype = \"half_round\"\nat = 1.0\nradius = 0.15\n\
+        [motion]\nspeed_kmh = 15\n";
+
+    fn session() -> Session {
+        Session::new(Loaded::from_text("bump.toml", BUMP, PathBuf::from(".")).unwrap()).unwrap()
+    }
+
+    fn run_rows() -> Vec<Vec<f64>> {
+        struct Rows(Vec<Vec<f64>>);
+        impl SampleSink for Rows {
+            fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+                self.0.push(row.to_vec());
+                Ok(())
+            }
+        }
+        let mut rows = Rows(Vec::new());
+        session().run(&mut [&mut rows], &mut |_| {}).unwrap();
+        rows.0
+    }
+
+    /// A co-simulation stepping by communication steps sees the very rows the run writes.
+    #[test]
+    fn advancing_by_chunks_gives_the_run_rows_bit_for_bit() {
+        let rows = run_rows();
+        let mut s = session();
+        let decimation = s.timing().decimation;
+        assert_eq!(s.fill_row(), rows[0].as_slice());
+        for (k, row) in rows.iter().enumerate().skip(1) {
+            assert_eq!(s.advance(decimation).unwrap(), row.as_slice(), "row {k}");
+        }
+        assert_eq!(s.steps_done(), s.timing().steps);
+        // ten rows' worth of steps at once lands on the same row too
+        let mut s = session();
+        assert_eq!(s.advance(10 * decimation).unwrap(), rows[10].as_slice());
+    }
+
+    /// A copy taken mid-run continues exactly as the original does.
+    #[test]
+    fn a_cloned_session_continues_identically() {
+        let mut s = session();
+        s.advance(50).unwrap();
+        let mut copy = s.try_clone().unwrap();
+        assert_eq!(s.advance(100).unwrap(), copy.advance(100).unwrap());
+        assert_eq!(copy.steps_done(), 150);
+    }
+
+    /// The run-time inputs reach the vehicle: the pedals speed it up, a speed command slows it
+    /// down, and releasing the driver returns to the scenario's speed.
+    #[test]
+    fn driver_inputs_and_speed_command_drive_the_ride() {
+        let speed = columns::BASE_COLUMNS.iter().position(|c| *c == "speed").unwrap();
+        let mut s = session();
+        let v0 = s.fill_row()[speed];
+        let full = vehicle::DriverInput { throttle: 1.0, brake: 0.0, steering: 0.0 };
+        s.ride_mut().set_driver(Some(full)).unwrap();
+        let v1 = s.advance(1000).unwrap()[speed];
+        assert!(v1 > v0 + 0.5, "{v0} -> {v1}");
+        s.ride_mut().set_driver(None).unwrap();
+        s.ride_mut().set_speed_command(Some(0.0)).unwrap();
+        let v2 = s.advance(500).unwrap()[speed];
+        assert!(v2 < v1 - 0.5, "{v1} -> {v2}");
+        assert!(s.ride_mut().set_speed_command(Some(-1.0)).unwrap_err().contains("speed_command"));
+        let bad = vehicle::DriverInput { throttle: 2.0, ..full };
+        assert!(s.ride_mut().set_driver(Some(bad)).unwrap_err().contains("driver.throttle"));
+        assert!(!s.ride().has_gun(), "the m113 has no gun");
+        assert!(s.ride_mut().fire().is_err());
     }
 }

@@ -29,6 +29,9 @@ pub(crate) struct Drivetrain {
     straight: bool,
     /// The driver's inputs when they replace the manoeuvre's speed profile and path.
     pub driver: Option<DriverInput>,
+    /// m/s, a speed target that replaces the speed profile's (a co-simulation's speed input);
+    /// the profile is kept so that clearing it returns to the scenario's.
+    pub speed_command: Option<f64>,
 }
 
 impl Drivetrain {
@@ -36,7 +39,7 @@ impl Drivetrain {
     pub fn new(manoeuvre: Manoeuvre) -> Self {
         let path = Path::new(&manoeuvre.curvature);
         let straight = path.is_straight();
-        Drivetrain { manoeuvre, path, straight, driver: None }
+        Drivetrain { manoeuvre, path, straight, driver: None, speed_command: None }
     }
 
     /// m/s², the commanded speed's rate at `v_cmd` (m/s), with the speed profile read at the
@@ -46,7 +49,7 @@ impl Drivetrain {
         let m = &self.manoeuvre;
         match &self.driver {
             None => {
-                let v_target = m.speed.at(t0);
+                let v_target = self.speed_command.unwrap_or_else(|| m.speed.at(t0));
                 ((v_target - v_cmd) / SPEED_COMMAND_TIME_CONSTANT)
                     .clamp(-m.max_deceleration, m.max_acceleration)
             }

@@ -37,6 +37,8 @@
 //! - Run-time inputs (a driving simulator's controls): [`Simulation::set_driver`]`(`[`DriverInput`]
 //!   `{ throttle, brake, steering })` replaces the manoeuvre's speed profile and path,
 //!   [`Simulation::fire`]`(turret_azimuth, gun_elevation)` fires the gun now (see [`driver`]).
+//!   [`Simulation::release_driver`] hands the driving back to the manoeuvre, and
+//!   [`Simulation::set_speed_command`]`(Option<m/s>)` replaces the speed profile's target.
 //! - [`modes::analyse`]`(&VehicleParams, speed_mps) -> Result<Vec<Mode>>`, [`Mode`]
 //!   `{ motion: `[`Motion`]`, natural_frequency_hz, damped_frequency_hz, damping_ratio,
 //!   decrement, log_decrement, participation }`; `Motion::as_str()` gives `"bounce"`, `"pitch"`,

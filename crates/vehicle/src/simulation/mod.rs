@@ -136,6 +136,33 @@ impl Simulation {
         Ok(())
     }
 
+    /// Hands the driving back to the manoeuvre's speed profile and path (or the speed command of
+    /// [`Self::set_speed_command`]). Takes effect on the next step.
+    pub fn release_driver(&mut self) {
+        if self.model.drivetrain.driver.take().is_some() {
+            self.reevaluate();
+        }
+    }
+
+    /// Drives at `speed` (m/s, finite and >= 0) in place of the manoeuvre's speed profile, through
+    /// the same lag and acceleration limits; `None` returns to the profile. The path still steers,
+    /// and the driver's inputs ([`Self::set_driver`]) override both. Takes effect on the next step.
+    pub fn set_speed_command(&mut self, speed: Option<f64>) -> Result<(), VehicleError> {
+        if let Some(v) = speed {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(VehicleError::param(
+                    "speed_command",
+                    format!("must be finite and >= 0 m/s, got {v}"),
+                ));
+            }
+        }
+        if self.model.drivetrain.speed_command != speed {
+            self.model.drivetrain.speed_command = speed;
+            self.reevaluate();
+        }
+        Ok(())
+    }
+
     /// The driver's inputs in force, `None` while the manoeuvre drives.
     pub fn driver(&self) -> Option<DriverInput> {
         self.model.drivetrain.driver

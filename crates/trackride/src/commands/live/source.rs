@@ -88,15 +88,7 @@ impl VehicleCue {
         let (simulation, params) = model::simulation(&loaded)?;
         let cueing = Cueing::new(&platform.preset, WashoutParams::default(), LimiterParams::default(), sc.dt)
             .map_err(|e| usage(format!("cueing: {e}")))?;
-        let aim = model::events(sc, params.hull.com)
-            .iter()
-            .find_map(|e| match *e {
-                vehicle::Event::Fire { turret_azimuth, gun_elevation, .. } => {
-                    Some((turret_azimuth, gun_elevation))
-                }
-                _ => None,
-            })
-            .unwrap_or((0.0, 0.0));
+        let aim = model::aim(sc, params.hull.com);
         let has_gun = params.gun.is_some();
         Ok(Self { simulation, cueing, steps_per_packet, aim, has_gun, trigger_held: false, shots: 0 })
     }
