@@ -39,8 +39,10 @@ ensure_venv() {
 # Python tests live under tests/python (pytest); each installs nothing itself.
 if compgen -G "tests/python/test_*.py" >/dev/null; then
   ensure_venv
-  echo "== cargo build --release (the binary the Python tests drive)"
-  cargo build --release -p trackride
+  # the binary the Python tests drive, and beside it libtrackride_fmu.so, the library
+  # `trackride fmu export` packs (tests/python/test_fmu.py)
+  echo "== cargo build --release -p trackride -p trackride-fmu"
+  cargo build --release -p trackride -p trackride-fmu
   echo "== pip install ./python (the trackride Python package, README's instruction)"
   "$venv/bin/python" -m pip install --quiet ./python
   echo "== pytest tests/python"

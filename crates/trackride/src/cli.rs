@@ -49,4 +49,7 @@ pub enum Command {
     Vehicle(commands::vehicle::VehicleCommand),
     /// Write RUN_DIR/view.html, the 3D replay of a run made earlier.
     View(commands::view::Args),
+    /// FMI 2.0 co-simulation FMUs of a scenario, for Simulink, OpenModelica, FMPy.
+    #[command(subcommand)]
+    Fmu(commands::fmu::FmuCommand),
 }

@@ -3,6 +3,7 @@
 pub mod comfort;
 pub mod cue;
 pub mod cueing_choice;
+pub mod fmu;
 pub mod live;
 pub mod modes;
 pub mod omct;
@@ -37,5 +38,6 @@ pub fn dispatch(command: Command) -> Result<()> {
         Command::Live(args) => live::run(args),
         Command::Vehicle(cmd) => vehicle::run(cmd),
         Command::View(args) => view::run(args),
+        Command::Fmu(cmd) => fmu::run(cmd),
     }
 }
