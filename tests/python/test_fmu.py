@@ -184,3 +184,14 @@ def test_a_bad_guid_is_refused_at_instantiate(bump_fmu):
     with pytest.raises(Exception):
         slave.instantiate(callbacks=callbacks)
     assert any("duration" in m for m in messages), messages
+
+
+def test_the_built_in_default_exports_without_a_scenario(tmp_path, cli):
+    out = tmp_path / "default.fmu"
+    done = cli("fmu", "export", "--out", out)
+    assert done.returncode == 0, done.stderr
+    assert validate_fmu(str(out)) == []
+    md = read_model_description(str(out))
+    assert float(md.defaultExperiment.stopTime) == 60.0
+    # the mbt: 6 road wheels a side
+    assert sum(v.causality == "output" and v.name.endswith("_contact") for v in md.modelVariables) == 12
