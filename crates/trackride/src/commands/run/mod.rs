@@ -17,7 +17,7 @@ use scenario::{ColumnRecorder, Loaded, SampleSink, Session};
 use serde_json::Value;
 
 use crate::error::usage;
-use outputs::{Format, PlotRecorder, Timeseries, TimeseriesWriter};
+use outputs::{Format, PlotRecorder, Timeseries};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -136,15 +136,7 @@ pub fn simulate(
     mut view: View<'_>,
 ) -> Result<Value> {
     let timing = session.timing();
-    let mut writer = match format {
-        Format::Csv => {
-            Timeseries::Csv(TimeseriesWriter::create(&out.join("timeseries.csv"), session.columns())?)
-        }
-        Format::Parquet => Timeseries::Parquet(Box::new(crate::parquet::ParquetTimeseriesWriter::create(
-            &out.join("timeseries.parquet"),
-            session.columns(),
-        )?)),
-    };
+    let mut writer = Timeseries::create(out, format, session.columns())?;
     let mut plots = PlotRecorder::new(session.columns(), timing.rows);
     let mut kept = KeptRows::new(session.columns(), timing.rows);
 

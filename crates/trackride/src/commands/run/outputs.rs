@@ -16,20 +16,69 @@ use crate::number::write_number;
 use crate::output::{write_atomic, AtomicFile};
 use crate::plot::{render_svg, Chart, Envelope, Series};
 
-/// Streams rows into timeseries.csv. Numbers are the shortest that read back to the exact `f64`
-/// values ([`write_number`]), so the file is identical between runs.
-///
-/// Formatting and writing take a thread of their own, fed batches of rows through a bounded
-/// queue, so the text is made on the other core while the model steps. The batches go round a
-/// fixed set of buffers (the writer hands each back once written), so the stepping loop allocates
-/// nothing, and a writer that falls behind holds the model back instead of filling memory.
-pub struct TimeseriesWriter {
+/// A timeseries file as rows arrive: timeseries.csv or timeseries.parquet.
+pub trait RowFile: Send + 'static {
+    fn write_row(&mut self, row: &[f64]) -> Result<()>;
+    /// Finishes the file and moves it into place (see [`AtomicFile`]).
+    fn commit(self: Box<Self>) -> Result<()>;
+}
+
+/// timeseries.csv. Numbers are the shortest that read back to the exact `f64` values
+/// ([`write_number`]), so the file is identical between runs.
+pub struct CsvRows {
+    file: AtomicFile,
+    line: String,
+}
+
+impl CsvRows {
+    pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
+        let mut file = AtomicFile::create(path)?;
+        writeln!(file, "{}", columns.join(",")).context("writing timeseries.csv")?;
+        Ok(Self { file, line: String::with_capacity(32 * columns.len()) })
+    }
+}
+
+impl RowFile for CsvRows {
+    fn write_row(&mut self, row: &[f64]) -> Result<()> {
+        format_row(&mut self.line, row);
+        self.file.write_all(self.line.as_bytes()).context("writing timeseries.csv")
+    }
+
+    fn commit(self: Box<Self>) -> Result<()> {
+        self.file.commit()
+    }
+}
+
+impl RowFile for crate::parquet::ParquetTimeseriesWriter {
+    fn write_row(&mut self, row: &[f64]) -> Result<()> {
+        crate::parquet::ParquetTimeseriesWriter::write_row(self, row)
+    }
+
+    fn commit(self: Box<Self>) -> Result<()> {
+        crate::parquet::ParquetTimeseriesWriter::commit(*self)
+    }
+}
+
+/// The timeseries file of a run, written on a thread of its own: the rows go over in batches
+/// through a bounded queue, so the text (or the columns) are made on the other core while the
+/// model steps. The batches go round a fixed set of buffers (the writer hands each back once
+/// written), so the stepping loop allocates nothing, and a writer that falls behind holds the
+/// model back instead of filling memory.
+pub struct Timeseries {
     width: usize,
     /// Rows not yet handed to the writer, row after row.
     batch: Vec<f64>,
-    to_writer: Option<SyncSender<Vec<f64>>>,
+    to_writer: Option<SyncSender<ToWriter>>,
     written: Receiver<Vec<f64>>,
-    writer: Option<JoinHandle<Result<AtomicFile>>>,
+    writer: Option<JoinHandle<Result<()>>>,
+}
+
+/// What the writer thread is handed.
+enum ToWriter {
+    Rows(Vec<f64>),
+    /// The run is complete: finish the file and move it into place. A writer whose queue closes
+    /// without this drops its file, temporary and all.
+    Commit,
 }
 
 /// Rows in one batch handed to the writer thread.
@@ -38,32 +87,44 @@ const BATCH_ROWS: usize = 512;
 /// Batches in circulation: one being filled, one being written, one queued between.
 const BATCHES: usize = 3;
 
-impl TimeseriesWriter {
-    pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
-        let mut file = AtomicFile::create(path)?;
-        writeln!(file, "{}", columns.join(",")).context("writing timeseries.csv")?;
-        let width = columns.len();
-        let (to_writer, queued) = sync_channel::<Vec<f64>>(BATCHES);
+impl Timeseries {
+    /// The run's timeseries in `format` under `out`, with a header of `columns`.
+    pub fn create(out: &Path, format: Format, columns: &[String]) -> Result<Self> {
+        let file: Box<dyn RowFile> = match format {
+            Format::Csv => Box::new(CsvRows::create(&out.join("timeseries.csv"), columns)?),
+            Format::Parquet => Box::new(crate::parquet::ParquetTimeseriesWriter::create(
+                &out.join("timeseries.parquet"),
+                columns,
+            )?),
+        };
+        Self::on_thread(file, columns.len())
+    }
+
+    fn on_thread(mut file: Box<dyn RowFile>, width: usize) -> Result<Self> {
+        let (to_writer, queued) = sync_channel::<ToWriter>(BATCHES + 1);
         let (hand_back, written) = sync_channel::<Vec<f64>>(BATCHES);
         for _ in 1..BATCHES {
             hand_back.send(Vec::with_capacity(BATCH_ROWS * width)).expect("the receiver is alive");
         }
         let writer = std::thread::Builder::new()
-            .name("timeseries.csv".into())
-            .spawn(move || -> Result<AtomicFile> {
-                let mut line = String::with_capacity(32 * width);
-                for mut batch in queued {
-                    for row in batch.chunks_exact(width) {
-                        format_row(&mut line, row);
-                        file.write_all(line.as_bytes()).context("writing timeseries.csv")?;
+            .name("timeseries".into())
+            .spawn(move || -> Result<()> {
+                for message in queued {
+                    match message {
+                        ToWriter::Rows(mut batch) => {
+                            for row in batch.chunks_exact(width) {
+                                file.write_row(row)?;
+                            }
+                            batch.clear();
+                            // the run may have ended (an error) and stopped taking buffers back
+                            let _ = hand_back.send(batch);
+                        }
+                        ToWriter::Commit => return file.commit(),
                     }
-                    batch.clear();
-                    // the run may have ended (an error) and stopped taking buffers back
-                    let _ = hand_back.send(batch);
                 }
-                Ok(file)
+                Ok(())
             })
-            .context("starting the timeseries.csv writer")?;
+            .context("starting the timeseries writer")?;
         Ok(Self {
             width,
             batch: Vec::with_capacity(BATCH_ROWS * width),
@@ -87,7 +148,7 @@ impl TimeseriesWriter {
         let delivered = match (&self.to_writer, self.written.recv()) {
             (Some(to_writer), Ok(empty)) => {
                 let full = std::mem::replace(&mut self.batch, empty);
-                to_writer.send(full).is_ok()
+                to_writer.send(ToWriter::Rows(full)).is_ok()
             }
             _ => false,
         };
@@ -95,33 +156,36 @@ impl TimeseriesWriter {
             Ok(())
         } else {
             // the writer stopped: its error says why
-            Err(self.finish().err().unwrap_or_else(|| anyhow!("the timeseries.csv writer stopped")))
+            Err(self.finish(false).err().unwrap_or_else(|| anyhow!("the timeseries writer stopped")))
         }
     }
 
-    /// Hands over what is left and waits for the writer.
-    fn finish(&mut self) -> Result<AtomicFile> {
+    /// Hands over what is left, with the word to commit when `commit`, and waits for the writer.
+    fn finish(&mut self, commit: bool) -> Result<()> {
         if let Some(to_writer) = self.to_writer.take() {
-            if !self.batch.is_empty() {
-                let _ = to_writer.send(std::mem::take(&mut self.batch));
+            if commit {
+                if !self.batch.is_empty() {
+                    let _ = to_writer.send(ToWriter::Rows(std::mem::take(&mut self.batch)));
+                }
+                let _ = to_writer.send(ToWriter::Commit);
             }
         }
-        let writer =
-            self.writer.take().ok_or_else(|| anyhow!("the timeseries.csv writer already stopped"))?;
-        writer.join().map_err(|_| anyhow!("the timeseries.csv writer panicked"))?
+        let writer = self.writer.take().ok_or_else(|| anyhow!("the timeseries writer already stopped"))?;
+        writer.join().map_err(|_| anyhow!("the timeseries writer panicked"))?
     }
 
+    /// Writes the last rows, finishes the file and moves it into place, on the writer's thread.
     pub fn commit(mut self) -> Result<()> {
-        self.finish()?.commit()
+        self.finish(true)
     }
 }
 
-impl Drop for TimeseriesWriter {
+impl Drop for Timeseries {
     /// Uncommitted (a failed run), the writer is waited for so that its temporary file is gone
     /// before the process ends.
     fn drop(&mut self) {
         if self.writer.is_some() {
-            let _ = self.finish();
+            let _ = self.finish(false);
         }
     }
 }
@@ -150,32 +214,7 @@ pub enum Format {
     Parquet,
 }
 
-/// The timeseries writer of a run in its format.
-pub enum Timeseries {
-    Csv(TimeseriesWriter),
-    Parquet(Box<crate::parquet::ParquetTimeseriesWriter>),
-}
-
-impl Timeseries {
-    pub fn commit(self) -> Result<()> {
-        match self {
-            Timeseries::Csv(w) => w.commit(),
-            Timeseries::Parquet(w) => w.commit(),
-        }
-    }
-}
-
 impl SampleSink for Timeseries {
-    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
-        match self {
-            Timeseries::Csv(w) => w.write_row(row),
-            Timeseries::Parquet(w) => w.write_row(row),
-        }
-        .map_err(|e| format!("{e:#}"))
-    }
-}
-
-impl SampleSink for TimeseriesWriter {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
         self.write_row(row).map_err(|e| format!("{e:#}"))
     }
