@@ -29,6 +29,7 @@
 //! ```
 
 pub mod analysis;
+pub mod crg;
 pub mod error;
 pub mod features;
 pub mod import;

@@ -42,11 +42,11 @@ mod tests {
 
     #[test]
     fn neutral_leg_length_is_pythagoras_of_the_joint_offsets() {
-        let h = presets::default_platform().hexapod;
+        let p = presets::layout_6dof2000e();
+        let h = crate::Hexapod::new(p).unwrap();
         let legs = h.inverse(&Pose::NEUTRAL);
         // Independent: the horizontal distance between a base joint and its platform joint from
         // the law of cosines on the two circles, then Pythagoras with the neutral height.
-        let p = h.params;
         let sixty = 60f64.to_radians();
         let angle_between = sixty - p.platform_pair_separation / 2.0 - p.base_pair_separation / 2.0;
         let horizontal2 = p.base_radius.powi(2) + p.platform_radius.powi(2)

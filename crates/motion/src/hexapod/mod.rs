@@ -116,11 +116,98 @@ impl GeometryParams {
     }
 }
 
+impl GeometryParams {
+    /// The joint coordinates and stroke of this symmetric layout.
+    pub fn joints(&self) -> JointGeometry {
+        Hexapod::from_params_unchecked(*self).params
+    }
+}
+
+/// A hexapod by its joint coordinates: any layout, not only the symmetric one of
+/// [`GeometryParams`]. Lengths m, angles rad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointGeometry {
+    /// m, base joint centres in the base frame (x forward, y left, z up), legs 1 to 6.
+    pub base_joints: [[f64; 3]; 6],
+    /// m, platform joint centres in the platform frame, legs 1 to 6.
+    pub platform_joints: [[f64; 3]; 6],
+    /// m, height of the platform frame's origin above the base frame's origin at neutral.
+    pub neutral_height: f64,
+    /// m, shortest leg (joint centre to joint centre).
+    pub leg_min: f64,
+    /// m, longest leg.
+    pub leg_max: f64,
+    /// rad, largest angle between a leg and its base joint's axis (the base normal, +z).
+    pub max_base_joint_angle: f64,
+    /// rad, largest angle between a leg and its platform joint's axis (the platform normal).
+    pub max_platform_joint_angle: f64,
+}
+
+impl JointGeometry {
+    /// Checks values one by one; the error names the field as the platform file spells it.
+    pub fn validate(&self) -> Result<(), HexapodError> {
+        for (field, joints) in [("base_joints", &self.base_joints), ("platform_joints", &self.platform_joints)] {
+            if let Some(&value) = joints.iter().flatten().find(|v| !v.is_finite()) {
+                return Err(HexapodError::InvalidGeometry { field, requirement: "finite", value });
+            }
+        }
+        let positive = |field, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(HexapodError::InvalidGeometry { field, requirement: "positive and finite", value })
+            }
+        };
+        positive("neutral_height", self.neutral_height)?;
+        positive("leg_min", self.leg_min)?;
+        positive("leg_max", self.leg_max)?;
+        let angle = |field, value: f64| {
+            if value.is_finite() && value > 0.0 && value <= std::f64::consts::FRAC_PI_2 {
+                Ok(())
+            } else {
+                Err(HexapodError::InvalidGeometry { field, requirement: "in (0, π/2] rad", value })
+            }
+        };
+        angle("max_base_joint_angle", self.max_base_joint_angle)?;
+        angle("max_platform_joint_angle", self.max_platform_joint_angle)?;
+        if self.leg_max <= self.leg_min {
+            return Err(HexapodError::InvalidGeometry {
+                field: "leg_max",
+                requirement: "greater than leg_min",
+                value: self.leg_max,
+            });
+        }
+        let hexapod = Hexapod::from_joints_unchecked(*self);
+        for l in hexapod.neutral_leg_lengths() {
+            if l <= self.leg_min || l >= self.leg_max {
+                return Err(HexapodError::InvalidGeometry {
+                    field: "neutral_height",
+                    requirement: "such that every neutral leg length lies strictly inside [leg_min, leg_max]",
+                    value: self.neutral_height,
+                });
+            }
+        }
+        // Six legs fix the platform only if their lines are independent at neutral.
+        let j = hexapod.jacobian(&crate::pose::Pose::NEUTRAL);
+        let m = nalgebra::Matrix6::from_fn(|r, c| j[r][c]);
+        let scale = self.leg_max.max(self.neutral_height);
+        if m.determinant().abs() < 1e-9 * scale.powi(3) {
+            return Err(HexapodError::InvalidGeometry {
+                field: "platform_joints",
+                requirement: "placed so that the six legs are not singular at neutral",
+                value: m.determinant(),
+            });
+        }
+        Ok(())
+    }
+}
+
 /// A hexapod ready for kinematics: joint coordinates computed once.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hexapod {
     // private, with getters: the joints and the cached constants below derive from `params`
-    params: GeometryParams,
+    params: JointGeometry,
     base_joints: [[f64; 3]; 6],
     platform_joints: [[f64; 3]; 6],
     /// (sin, cos) of `params.max_base_joint_angle` and `params.max_platform_joint_angle`, so
@@ -132,8 +219,8 @@ pub struct Hexapod {
 }
 
 impl Hexapod {
-    /// The geometry it was built from.
-    pub fn params(&self) -> &GeometryParams {
+    /// The joint geometry it was built from.
+    pub fn params(&self) -> &JointGeometry {
         &self.params
     }
 
@@ -153,6 +240,26 @@ impl Hexapod {
         Ok(Self::from_params_unchecked(params))
     }
 
+    /// A hexapod of any joint layout.
+    pub fn from_joints(geometry: JointGeometry) -> Result<Self, HexapodError> {
+        geometry.validate()?;
+        Ok(Self::from_joints_unchecked(geometry))
+    }
+
+    fn from_joints_unchecked(params: JointGeometry) -> Self {
+        let joint_reach = params.platform_joints.iter().map(|p| crate::pose::norm(*p)).fold(0.0, f64::max);
+        Self {
+            params,
+            base_joints: params.base_joints,
+            platform_joints: params.platform_joints,
+            max_joint_angle_sin_cos: [
+                params.max_base_joint_angle.sin_cos(),
+                params.max_platform_joint_angle.sin_cos(),
+            ],
+            joint_reach,
+        }
+    }
+
     fn from_params_unchecked(params: GeometryParams) -> Self {
         let mut base_joints = [[0.0; 3]; 6];
         let mut platform_joints = [[0.0; 3]; 6];
@@ -168,17 +275,15 @@ impl Hexapod {
                     [params.platform_radius * ap.cos(), params.platform_radius * ap.sin(), 0.0];
             }
         }
-        let joint_reach = platform_joints.iter().map(|p| crate::pose::norm(*p)).fold(0.0, f64::max);
-        Self {
-            params,
+        Self::from_joints_unchecked(JointGeometry {
             base_joints,
             platform_joints,
-            max_joint_angle_sin_cos: [
-                params.max_base_joint_angle.sin_cos(),
-                params.max_platform_joint_angle.sin_cos(),
-            ],
-            joint_reach,
-        }
+            neutral_height: params.neutral_height,
+            leg_min: params.leg_min,
+            leg_max: params.leg_max,
+            max_base_joint_angle: params.max_base_joint_angle,
+            max_platform_joint_angle: params.max_platform_joint_angle,
+        })
     }
 
     /// Leg lengths at the neutral pose (all six equal by symmetry).
@@ -187,7 +292,7 @@ impl Hexapod {
         for (i, l) in out.iter_mut().enumerate() {
             let b = self.base_joints[i];
             let p = self.platform_joints[i];
-            let d = [p[0] - b[0], p[1] - b[1], self.params.neutral_height];
+            let d = [p[0] - b[0], p[1] - b[1], self.params.neutral_height + p[2] - b[2]];
             *l = crate::pose::norm(d);
         }
         out
@@ -201,35 +306,39 @@ mod tests {
 
     #[test]
     fn joints_lie_on_their_circles_and_pairs_are_separated_as_specified() {
-        let h = presets::default_platform().hexapod;
+        let layout = presets::layout_6dof2000e();
+        let h = Hexapod::new(layout).unwrap();
         for i in 0..6 {
             let b = h.base_joints[i];
             let p = h.platform_joints[i];
-            assert!(((b[0].hypot(b[1])) - h.params.base_radius).abs() < 1e-12);
-            assert!(((p[0].hypot(p[1])) - h.params.platform_radius).abs() < 1e-12);
+            assert!(((b[0].hypot(b[1])) - layout.base_radius).abs() < 1e-12);
+            assert!(((p[0].hypot(p[1])) - layout.platform_radius).abs() < 1e-12);
         }
         // Chord between the two joints of base pair 0: 2 r sin(sep/2).
         let b0 = h.base_joints[0];
         let b1 = h.base_joints[1];
         let chord = (b0[0] - b1[0]).hypot(b0[1] - b1[1]);
-        let expected = 2.0 * h.params.base_radius * (h.params.base_pair_separation / 2.0).sin();
+        let expected = 2.0 * layout.base_radius * (layout.base_pair_separation / 2.0).sin();
         assert!((chord - expected).abs() < 1e-12);
         // Platform joints of legs 1 and 2 form a pair (centred at 240°... legs from different base pairs).
         let p1 = h.platform_joints[1];
         let p2 = h.platform_joints[2];
         let chord = (p1[0] - p2[0]).hypot(p1[1] - p2[1]);
-        let expected = 2.0 * h.params.platform_radius * (h.params.platform_pair_separation / 2.0).sin();
+        let expected = 2.0 * layout.platform_radius * (layout.platform_pair_separation / 2.0).sin();
         assert!((chord - expected).abs() < 1e-12);
     }
 
     #[test]
     fn invalid_geometry_names_the_field() {
-        let mut p = presets::default_platform().hexapod.params;
+        let mut p = presets::layout_6dof2000e();
         p.leg_max = p.leg_min * 0.5;
         let err = Hexapod::new(p).unwrap_err().to_string();
         assert!(err.contains("leg_max"), "{err}");
-        let mut p = presets::default_platform().hexapod.params;
+        let mut p = presets::layout_6dof2000e();
         p.neutral_height = 3.0;
         assert!(Hexapod::new(p).unwrap_err().to_string().contains("neutral_height"));
+        let mut j = presets::default_platform().hexapod.params;
+        j.platform_joints = [[0.0; 3]; 6];
+        assert!(Hexapod::from_joints(j).unwrap_err().to_string().contains("platform_joints"));
     }
 }

@@ -15,7 +15,8 @@ use motion::requirements::RunSignals;
 use motion::{Cueing, LimitCounts, LimiterParams, Pose, WashoutFile, WashoutParams};
 use serde_json::json;
 
-use crate::commands::platform::platform_preset;
+use crate::commands::platform::select;
+use motion::Platform;
 use crate::error::usage;
 use crate::output::{check_output_path, write_atomic, write_json, AtomicFile};
 use crate::plot::{render_svg, thin, Chart, Series, LINE_POINTS};
@@ -29,6 +30,9 @@ pub struct Args {
     /// Platform preset (see `trackride platform list`).
     #[arg(long, default_value = DEFAULT_PLATFORM)]
     pub platform: String,
+    /// Platform file (TOML, docs/motion.md) instead of a preset.
+    #[arg(long, conflicts_with = "platform")]
+    pub platform_file: Option<PathBuf>,
     /// Washout parameters (TOML; keys in docs/motion.md). Defaults when omitted.
     #[arg(long)]
     pub washout: Option<PathBuf>,
@@ -85,11 +89,10 @@ pub fn load_washout(path: Option<&Path>) -> Result<WashoutParams> {
     file.to_params().map_err(|e| usage(format!("{name}: {e}")))
 }
 
-/// Cues `dir/timeseries.csv` on the preset `platform` and writes platform.csv, cueing.json and
+/// Cues `dir/timeseries.csv` on `preset` and writes platform.csv, cueing.json and
 /// cueing.svg into `dir`. `trackride run --platform` calls this after writing the timeseries.
 #[allow(clippy::needless_range_loop)] // i walks the samples of several parallel columns
-pub fn cue_run_dir(dir: &Path, platform: &str, washout: Option<&Path>, quiet: bool) -> Result<CueSummary> {
-    let preset = platform_preset(platform)?;
+pub fn cue_run_dir(dir: &Path, preset: &Platform, washout: Option<&Path>, quiet: bool) -> Result<CueSummary> {
     let washout_params = load_washout(washout)?;
     let outputs = [dir.join("platform.csv"), dir.join("cueing.json"), dir.join("cueing.svg")];
     let (t, signals) = read_seat_signals(dir)?;
@@ -97,7 +100,7 @@ pub fn cue_run_dir(dir: &Path, platform: &str, washout: Option<&Path>, quiet: bo
         check_output_path(path, "RUN_DIR")?;
     }
     let dt = signals.dt;
-    let mut cueing = Cueing::new(&preset, washout_params, LimiterParams::default(), dt)
+    let mut cueing = Cueing::new(preset, washout_params, LimiterParams::default(), dt)
         .map_err(|e| usage(format!("washout: {e}")))?;
     let n = t.len();
     let bar = progress::bar(n as u64, quiet, "cueing");
@@ -244,7 +247,8 @@ fn plot(
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let summary = cue_run_dir(&args.run_dir, &args.platform, args.washout.as_deref(), args.quiet)?;
+    let preset = select(&args.platform, args.platform_file.as_deref())?;
+    let summary = cue_run_dir(&args.run_dir, &preset, args.washout.as_deref(), args.quiet)?;
     if !args.quiet {
         let c = summary.limit_counts;
         println!(

@@ -1,4 +1,6 @@
-//! `trackride platform`: hexapod presets and kinematics.
+//! `trackride platform`: hexapod presets, platform files and kinematics.
+
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use motion::presets::{self, Platform, DEFAULT_PLATFORM, PLATFORM_NAMES};
@@ -12,11 +14,20 @@ use crate::error::usage;
 pub enum PlatformCommand {
     /// List the platform presets (the default first).
     List,
+    /// Print a preset as a platform file (TOML), a start for `--platform-file`.
+    Show {
+        /// Platform preset (see `trackride platform list`).
+        #[arg(default_value = DEFAULT_PLATFORM)]
+        preset: String,
+    },
     /// Joint coordinates and leg stroke of a preset.
     Geometry {
         /// Platform preset (see `trackride platform list`).
         #[arg(long, default_value = DEFAULT_PLATFORM)]
         platform: String,
+        /// Platform file (TOML, docs/motion.md) instead of a preset.
+        #[arg(long, conflicts_with = "platform")]
+        platform_file: Option<PathBuf>,
         /// Print JSON: base_joints, platform_joints (m), leg_min, leg_max, neutral_height (m).
         #[arg(long)]
         json: bool,
@@ -25,6 +36,9 @@ pub enum PlatformCommand {
     Ik {
         #[arg(long, default_value = DEFAULT_PLATFORM)]
         platform: String,
+        /// Platform file (TOML, docs/motion.md) instead of a preset.
+        #[arg(long, conflicts_with = "platform")]
+        platform_file: Option<PathBuf>,
         /// SURGE,SWAY,HEAVE,ROLL,PITCH,YAW in m and rad, from neutral.
         #[arg(long, allow_hyphen_values = true)]
         pose: String,
@@ -36,6 +50,9 @@ pub enum PlatformCommand {
     Fk {
         #[arg(long, default_value = DEFAULT_PLATFORM)]
         platform: String,
+        /// Platform file (TOML, docs/motion.md) instead of a preset.
+        #[arg(long, conflicts_with = "platform")]
+        platform_file: Option<PathBuf>,
         /// L1,...,L6 in m.
         #[arg(long, allow_hyphen_values = true)]
         legs: String,
@@ -52,6 +69,53 @@ pub fn platform_preset(name: &str) -> Result<Platform> {
     })
 }
 
+/// The platform of `--platform-file FILE` when given, else the preset `--platform` names.
+pub fn select(preset: &str, file: Option<&Path>) -> Result<Platform> {
+    match file {
+        Some(path) => load_platform_file(path),
+        None => platform_preset(preset),
+    }
+}
+
+/// Reads and checks a platform file: unknown, missing or mistyped keys and bad values come as one
+/// line naming the file, the line and the key (exit 2).
+pub fn load_platform_file(path: &Path) -> Result<Platform> {
+    let name = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| usage(format!("--platform-file: cannot read '{name}': {e}")))?;
+    match presets::file::parse(&text) {
+        Ok(p) => Ok(p),
+        Err(presets::file::ParseError::Toml(e)) => {
+            Err(usage(crate::commands::run::scenario::describe_toml_error(&name, &text, &e)))
+        }
+        Err(presets::file::ParseError::Value(e)) => {
+            let line = key_line(&text, &e.key).map(|l| format!(":{l}")).unwrap_or_default();
+            Err(usage(format!("{name}{line}: {}", e)))
+        }
+    }
+}
+
+/// The 1-based line where `table.key` (or a top-level `key`) is set in TOML `text`.
+fn key_line(text: &str, path: &str) -> Option<usize> {
+    let (table, key) = match path.split_once('.') {
+        Some((t, k)) => (Some(t), k),
+        None => (None, path),
+    };
+    let mut current: Option<String> = None;
+    for (i, line) in text.lines().enumerate() {
+        let l = line.split('#').next().unwrap_or("").trim();
+        if let Some(inner) = l.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            current = Some(inner.trim().to_string());
+            continue;
+        }
+        let here = l.split_once('=').map(|(k, _)| k.trim());
+        if here == Some(key) && current.as_deref() == table {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
 fn fmt6(values: &[f64; 6]) -> String {
     values.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(",")
 }
@@ -66,8 +130,15 @@ pub fn run(cmd: PlatformCommand) -> Result<()> {
             }
             Ok(())
         }
-        PlatformCommand::Geometry { platform, json } => {
-            let p = platform_preset(&platform)?;
+        PlatformCommand::Show { preset } => {
+            let text = presets::platform_toml(&preset).ok_or_else(|| {
+                usage(format!("PRESET: unknown preset '{preset}' (presets: {})", PLATFORM_NAMES.join(", ")))
+            })?;
+            print!("{text}");
+            Ok(())
+        }
+        PlatformCommand::Geometry { platform, platform_file, json } => {
+            let p = select(&platform, platform_file.as_deref())?;
             let h = &p.hexapod;
             if json {
                 let value = json!({
@@ -77,7 +148,10 @@ pub fn run(cmd: PlatformCommand) -> Result<()> {
                     "leg_min": h.params().leg_min,
                     "leg_max": h.params().leg_max,
                     "neutral_height": h.params().neutral_height,
-                    "neutral_leg_length": h.neutral_leg_lengths()[0],
+                    "neutral_leg_lengths": h.neutral_leg_lengths(),
+                    "max_base_joint_angle": h.params().max_base_joint_angle,
+                    "max_platform_joint_angle": h.params().max_platform_joint_angle,
+                    "actuator": p.actuator,
                     "limits": p.limits,
                 });
                 crate::output::print_json(&value)?;
@@ -108,9 +182,9 @@ pub fn run(cmd: PlatformCommand) -> Result<()> {
             }
             Ok(())
         }
-        PlatformCommand::Ik { platform, pose, json } => {
+        PlatformCommand::Ik { platform, platform_file, pose, json } => {
             let values = args::list_of("--pose", &pose, 6)?;
-            let p = platform_preset(&platform)?;
+            let p = select(&platform, platform_file.as_deref())?;
             let pose = Pose::from_array(std::array::from_fn(|i| values[i]));
             let check = p.hexapod.check_pose(&pose, 0.0);
             if json {
@@ -128,14 +202,14 @@ pub fn run(cmd: PlatformCommand) -> Result<()> {
             }
             Ok(())
         }
-        PlatformCommand::Fk { platform, legs, json } => {
+        PlatformCommand::Fk { platform, platform_file, legs, json } => {
             let values = args::list_of("--legs", &legs, 6)?;
             for (i, v) in values.iter().enumerate() {
                 if *v <= 0.0 {
                     return Err(usage(format!("--legs: item {} ({v}) must be positive", i + 1)));
                 }
             }
-            let p = platform_preset(&platform)?;
+            let p = select(&platform, platform_file.as_deref())?;
             let legs: [f64; 6] = std::array::from_fn(|i| values[i]);
             let pose = p.hexapod.forward(&legs).map_err(|e| usage(format!("--legs: {e}")))?;
             let q = pose.to_array();

@@ -9,7 +9,7 @@ use motion::requirements;
 use serde_json::json;
 
 use crate::commands::cue::{load_washout, read_seat_signals};
-use crate::commands::platform::platform_preset;
+use crate::commands::platform::select;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -19,6 +19,9 @@ pub struct Args {
     /// Platform preset to judge (see `trackride platform list`).
     #[arg(long, default_value = DEFAULT_PLATFORM)]
     pub platform: String,
+    /// Platform file (TOML, docs/motion.md) instead of a preset.
+    #[arg(long, conflicts_with = "platform")]
+    pub platform_file: Option<PathBuf>,
     /// Washout parameters (TOML), as for `trackride cue`.
     #[arg(long)]
     pub washout: Option<PathBuf>,
@@ -28,7 +31,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let preset = platform_preset(&args.platform)?;
+    let preset = select(&args.platform, args.platform_file.as_deref())?;
     let washout = load_washout(args.washout.as_deref())?;
     let mut runs = Vec::with_capacity(args.run_dirs.len());
     for dir in &args.run_dirs {

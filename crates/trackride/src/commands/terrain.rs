@@ -22,6 +22,23 @@ pub enum TerrainCommand {
     Generate(GenerateArgs),
     /// PSD of a course (CSV s,z or s,z_left,z_right): Gd(n) table, fitted Gd(n0), class, RMS.
     Psd(PsdArgs),
+    /// The two track lines of an ASAM OpenCRG road as a course (CSV s,z_left,z_right).
+    ImportCrg(ImportCrgArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ImportCrgArgs {
+    /// OpenCRG file (.crg, text or binary data).
+    file: PathBuf,
+    /// Lateral distance between the track centre lines, m.
+    #[arg(long, allow_hyphen_values = true)]
+    gauge: String,
+    /// Lateral offset of the vehicle path from the reference line, m, positive to the left.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    track_offset: String,
+    /// Output CSV (s,z_left,z_right; s = u - REFERENCE_LINE_START_U).
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Debug, clap::Args)]
@@ -87,7 +104,25 @@ pub fn run(cmd: TerrainCommand) -> Result<()> {
     match cmd {
         TerrainCommand::Generate(a) => generate(a),
         TerrainCommand::Psd(a) => psd(a),
+        TerrainCommand::ImportCrg(a) => import_crg(a),
     }
+}
+
+fn import_crg(a: ImportCrgArgs) -> Result<()> {
+    let gauge = args::positive("--gauge", &a.gauge)?;
+    let offset = args::number("--track-offset", &a.track_offset)?;
+    check_output_path(&a.out, "--out")?;
+    let shown = a.file.display().to_string();
+    let bytes = std::fs::read(&a.file).map_err(|e| usage(format!("{shown}: cannot read: {e}")))?;
+    let road = terrain::crg::parse(&bytes).map_err(|e| usage(format!("{shown}:{}: {}", e.line, e.reason)))?;
+    let profile = crate::commands::run::course::crg_track_lines(&road, &shown, gauge, offset)?;
+    let mut file = AtomicFile::create(&a.out)?;
+    writeln!(file, "s,z_left,z_right")?;
+    let ds = profile.left.spacing();
+    for (i, (l, r)) in profile.left.samples().iter().zip(profile.right.samples()).enumerate() {
+        writeln!(file, "{},{l},{r}", i as f64 * ds)?;
+    }
+    file.commit()
 }
 
 fn generate(a: GenerateArgs) -> Result<()> {

@@ -13,9 +13,9 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use super::control::{ControlCounts, ControlReceiver, Controls};
+use super::control::{ControlCounts, ControlReceiver, ControlState, Controls};
 use super::pacing::{Clock, Pacer, SystemClock};
-use super::protocol::{status, Format, PlatformPacket, PACKET_LEN};
+use super::protocol::{status, Encoder, Format, PlatformPacket};
 use super::safety::{self, Effort, Limiter, Limits};
 use super::stats::{Histogram, Summary};
 
@@ -112,6 +112,39 @@ pub struct Report {
     pub trigger_shots: Option<u64>,
 }
 
+/// Where the loop's datagrams go: a UDP socket, or a recorder in tests.
+pub trait PacketSink {
+    fn send(&mut self, datagram: &[u8]) -> std::io::Result<()>;
+}
+
+/// A UDP socket and the address it sends to.
+pub struct UdpSink<'a> {
+    pub socket: &'a UdpSocket,
+    pub addr: SocketAddr,
+}
+
+impl PacketSink for UdpSink<'_> {
+    fn send(&mut self, datagram: &[u8]) -> std::io::Result<()> {
+        self.socket.send_to(datagram, self.addr).map(|_| ())
+    }
+}
+
+/// Where the driver's controls come from: the control socket, or a script in tests.
+pub trait ControlInput {
+    /// Takes in whatever arrived by `wall` (s since the start).
+    fn poll(&mut self, wall: f64);
+    fn state(&self) -> &ControlState;
+}
+
+impl ControlInput for ControlReceiver {
+    fn poll(&mut self, wall: f64) {
+        self.drain(wall);
+    }
+    fn state(&self) -> &ControlState {
+        &self.state
+    }
+}
+
 /// Where packets go and controls come from.
 pub struct Io {
     pub out: UdpSocket,
@@ -144,14 +177,28 @@ pub fn run_loop<S: MotionSource, P: Platform>(
     config: &LoopConfig,
     io: &mut Io,
 ) -> Report {
-    let clock = SystemClock;
+    let mut sink = UdpSink { socket: &io.out, addr: io.out_addr };
+    run_loop_with(source, platform, config, &SystemClock, &mut sink, io.control.as_mut(), &io.stop)
+}
+
+/// [`run_loop`] with the clock, the packet sink and the control input given: the system clock and
+/// sockets in use, a [`super::pacing::FakeClock`] and recorders in tests, which makes pacing,
+/// watchdog, parking and overruns deterministic.
+pub fn run_loop_with<S: MotionSource, P: Platform, C: Clock, K: PacketSink, I: ControlInput>(
+    source: &mut S,
+    platform: &P,
+    config: &LoopConfig,
+    clock: &C,
+    sink: &mut K,
+    mut control: Option<&mut I>,
+    stop: &AtomicBool,
+) -> Report {
     let period = config.period;
     let limits = platform.limits();
     let mut limiter = Limiter::new(limits, period);
     let mut compute = Histogram::new();
     let mut jitter = Histogram::new();
-    let mut text = String::with_capacity(128);
-    let mut binary = [0u8; PACKET_LEN];
+    let mut encoder = Encoder::new(config.format.clone());
 
     let mut report = Report {
         rate_hz: 1.0 / period,
@@ -194,19 +241,17 @@ pub fn run_loop<S: MotionSource, P: Platform>(
         status: status::RAMP,
     };
 
+    // Commands that bring the platform under control (Moog: DOF mode, engage) go before packet 0.
+    for datagram in encoder.start() {
+        if sink.send(&datagram).is_err() {
+            report.send_errors += 1;
+        }
+    }
+
     loop {
         let tick = pacer.wait(&clock);
         report.skipped_periods += tick.skipped;
-        let sent = match config.format {
-            Format::Binary => {
-                packet.encode(&mut binary);
-                io.out.send_to(&binary, io.out_addr)
-            }
-            Format::Text => {
-                packet.encode_text(&mut text);
-                io.out.send_to(text.as_bytes(), io.out_addr)
-            }
-        };
+        let sent = sink.send(encoder.packet(&packet));
         jitter.record(clock.now().saturating_duration_since(tick.deadline).as_secs_f64());
         match sent {
             Ok(_) => report.packets_sent += 1,
@@ -220,10 +265,10 @@ pub fn run_loop<S: MotionSource, P: Platform>(
         // Next packet.
         let began = clock.now();
         let wall = began.duration_since(start).as_secs_f64();
-        let watchdog = match &mut io.control {
+        let watchdog = match control.as_deref_mut() {
             Some(rx) => {
-                rx.drain(wall);
-                rx.state.timed_out(wall, config.watchdog)
+                rx.poll(wall);
+                rx.state().timed_out(wall, config.watchdog)
             }
             None => false,
         };
@@ -233,7 +278,7 @@ pub fn run_loop<S: MotionSource, P: Platform>(
         watchdog_was = watchdog;
 
         if mode == Mode::Running {
-            if io.stop.load(Ordering::Relaxed) {
+            if stop.load(Ordering::Relaxed) {
                 mode = Mode::Parking;
                 report.stop_reason = StopReason::Signal;
             } else if config.duration.is_some_and(|d| sim_time >= d - 0.5 * period) {
@@ -248,10 +293,10 @@ pub fn run_loop<S: MotionSource, P: Platform>(
         // With control input the vehicle is the driver's from the start: no manoeuvre is scripted
         // for a vehicle a person is about to drive, so until their first packet it is held at full
         // brake (docs/live.md, "Watchdog").
-        let drive = match &io.control {
+        let drive = match control.as_deref() {
             None => Drive::Scenario,
             Some(_) if watchdog || mode == Mode::Parking => Drive::Driver(Controls::BRAKE_TO_STOP),
-            Some(rx) => Drive::Driver(rx.state.latest().unwrap_or(Controls::BRAKE_TO_STOP)),
+            Some(rx) => Drive::Driver(rx.state().latest().unwrap_or(Controls::BRAKE_TO_STOP)),
         };
         let mut cue = [0.0; 6];
         if source_ok {
@@ -327,7 +372,7 @@ pub fn run_loop<S: MotionSource, P: Platform>(
             report.overruns += 1;
             overruns_since_warning += 1;
             flags |= status::OVERRUN;
-            let due = last_warning.is_none_or(|at: Instant| at.elapsed() >= WARN_EVERY);
+            let due = last_warning.is_none_or(|at: Instant| clock.now().duration_since(at) >= WARN_EVERY);
             if config.warn && due {
                 eprintln!(
                     "warning: live step at t = {sim_time:.3} s took {:.3} ms, over the {:.3} ms period \
@@ -335,7 +380,7 @@ pub fn run_loop<S: MotionSource, P: Platform>(
                     elapsed.as_secs_f64() * 1e3,
                     period * 1e3
                 );
-                last_warning = Some(Instant::now());
+                last_warning = Some(clock.now());
                 overruns_since_warning = 0;
             }
         }
@@ -351,18 +396,26 @@ pub fn run_loop<S: MotionSource, P: Platform>(
         last_packet = last;
     }
 
+    // And the command that hands the parked platform back (Moog: park) after the last.
+    for datagram in encoder.stop() {
+        if sink.send(&datagram).is_err() {
+            report.send_errors += 1;
+        }
+    }
+
     report.wall_time_s = clock.now().duration_since(start).as_secs_f64();
     report.simulation_time_s = sim_time;
     report.compute = compute.summary();
     report.send_jitter = jitter.summary();
-    report.control = io.control.as_ref().map(|rx| rx.state.counts);
-    report.trigger_shots = io.control.as_ref().and_then(|_| source.trigger_shots());
+    report.control = control.as_deref().map(|rx| rx.state().counts);
+    report.trigger_shots = control.as_ref().and_then(|_| source.trigger_shots());
     report
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::control::{self, ControlReceiver};
+    use super::super::control;
+    use super::super::pacing::FakeClock;
     use super::super::protocol::{status, PlatformPacket};
     use super::super::safety::AxisLimits;
     use super::*;
@@ -417,25 +470,16 @@ mod tests {
         packets
     }
 
-    fn setup(control: bool) -> (UdpSocket, Io, Option<UdpSocket>) {
+    /// A real socket pair: the loop's output and a receiver.
+    fn setup() -> (UdpSocket, Io) {
         let receiver = UdpSocket::bind("127.0.0.1:0").unwrap();
-        let control = control.then(|| {
-            let listen = UdpSocket::bind("127.0.0.1:0").unwrap();
-            let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
-            sender.connect(listen.local_addr().unwrap()).unwrap();
-            (ControlReceiver::new(listen).unwrap(), sender)
-        });
-        let (rx, sender) = match control {
-            Some((rx, s)) => (Some(rx), Some(s)),
-            None => (None, None),
-        };
         let io = Io {
             out: UdpSocket::bind("127.0.0.1:0").unwrap(),
             out_addr: receiver.local_addr().unwrap(),
-            control: rx,
+            control: None,
             stop: Arc::new(AtomicBool::new(false)),
         };
-        (receiver, io, sender)
+        (receiver, io)
     }
 
     fn config(duration: f64) -> LoopConfig {
@@ -450,30 +494,92 @@ mod tests {
         }
     }
 
-    /// The loop with `--control-in` (no duration) on a [`Wild`] source of `amplitude` and `omega`,
-    /// while a driver thread plays `script` on the control socket and then asks to stop: the
-    /// source, the report, and the packets sent (checked safe and parked).
-    fn drive_live(
-        amplitude: f64,
-        omega: f64,
-        script: impl FnOnce(&UdpSocket) + Send + 'static,
-    ) -> (Wild, Report, Vec<PlatformPacket>) {
-        let (receiver, mut io, sender) = setup(true);
-        let sender = sender.unwrap();
-        let stop = Arc::clone(&io.stop);
-        let driver = std::thread::spawn(move || {
-            script(&sender);
-            stop.store(true, Ordering::Relaxed);
-        });
-        let mut source = Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude, omega };
-        let mut cfg = config(100.0);
-        cfg.duration = None;
-        let report = run_loop(&mut source, &BallPlatform, &cfg, &mut io);
-        driver.join().unwrap();
-        let packets = receive_all(&receiver);
-        check_safe(&packets);
-        check_parked(&packets);
-        (source, report, packets)
+    /// Control packets offered at given wall times (s from the start), as the socket would
+    /// deliver them to the loop's poll.
+    struct ScriptedControls {
+        script: Vec<(f64, Vec<u8>)>,
+        next: usize,
+        state: ControlState,
+    }
+
+    impl ControlInput for ScriptedControls {
+        fn poll(&mut self, wall: f64) {
+            while self.next < self.script.len() && self.script[self.next].0 <= wall {
+                let _ = self.state.offer(&self.script[self.next].1, wall);
+                self.next += 1;
+            }
+        }
+        fn state(&self) -> &ControlState {
+            &self.state
+        }
+    }
+
+    /// Records every datagram.
+    #[derive(Default)]
+    struct Recorder(Vec<Vec<u8>>);
+
+    impl PacketSink for Recorder {
+        fn send(&mut self, datagram: &[u8]) -> std::io::Result<()> {
+            self.0.push(datagram.to_vec());
+            Ok(())
+        }
+    }
+
+    /// [`Wild`] on a fake clock: each step costs `cost(step)` of the clock's time, and the stop
+    /// flag is raised once simulated time reaches `stop_at`.
+    struct OnFakeClock {
+        wild: Wild,
+        clock: FakeClock,
+        cost: fn(usize) -> Duration,
+        stop_at: Option<(f64, Arc<AtomicBool>)>,
+    }
+
+    impl MotionSource for OnFakeClock {
+        fn advance(&mut self, drive: &Drive) -> Result<(f64, [f64; 6]), String> {
+            self.clock.advance((self.cost)(self.wild.drives.len()));
+            let out = self.wild.advance(drive)?;
+            if let Some((at, stop)) = &self.stop_at {
+                if out.0 >= *at - 1e-9 {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            Ok(out)
+        }
+    }
+
+    fn no_cost(_: usize) -> Duration {
+        Duration::from_micros(50)
+    }
+
+    /// The loop on a fake clock (period 10 ms): the source, the report and the datagrams.
+    fn run_fake(
+        source: Wild,
+        cost: fn(usize) -> Duration,
+        cfg: &LoopConfig,
+        controls: Option<Vec<(f64, Vec<u8>)>>,
+        stop_at: Option<f64>,
+    ) -> (Wild, Report, Vec<Vec<u8>>) {
+        let clock = FakeClock::new(Instant::now(), Duration::from_micros(20), Duration::from_micros(1));
+        let stop = Arc::new(AtomicBool::new(false));
+        let mut source =
+            OnFakeClock { wild: source, clock: clock.clone(), cost, stop_at: stop_at.map(|t| (t, Arc::clone(&stop))) };
+        let mut sink = Recorder::default();
+        let mut control =
+            controls.map(|script| ScriptedControls { script, next: 0, state: ControlState::new() });
+        let report = run_loop_with(&mut source, &BallPlatform, cfg, &clock, &mut sink, control.as_mut(), &stop);
+        (source.wild, report, sink.0)
+    }
+
+    fn wild(amplitude: f64, omega: f64) -> Wild {
+        Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude, omega }
+    }
+
+    fn decoded(datagrams: &[Vec<u8>]) -> Vec<PlatformPacket> {
+        datagrams.iter().map(|d| PlatformPacket::decode(d).expect("valid packet")).collect()
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-9
     }
 
     fn check_safe(packets: &[PlatformPacket]) {
@@ -507,7 +613,7 @@ mod tests {
 
     #[test]
     fn runs_limits_and_parks_at_the_end_of_its_duration() {
-        let (receiver, mut io, _) = setup(false);
+        let (receiver, mut io) = setup();
         let mut source =
             Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude: 1.0, omega: 9.0 };
         let report = run_loop(&mut source, &BallPlatform, &config(0.5), &mut io);
@@ -525,7 +631,7 @@ mod tests {
 
     #[test]
     fn a_cue_inside_the_limits_goes_out_unchanged_after_the_ramp() {
-        let (receiver, mut io, _) = setup(false);
+        let (receiver, mut io) = setup();
         let mut source =
             Wild { t: 0.0, period: 0.01, fail_at: None, drives: vec![], amplitude: 0.03, omega: 3.0 };
         let report = run_loop(&mut source, &BallPlatform, &config(0.6), &mut io);
@@ -543,7 +649,7 @@ mod tests {
 
     #[test]
     fn a_failing_source_still_parks_the_platform() {
-        let (receiver, mut io, _) = setup(false);
+        let (receiver, mut io) = setup();
         let mut source =
             Wild { t: 0.0, period: 0.01, fail_at: Some(0.3), drives: vec![], amplitude: 1.0, omega: 9.0 };
         let report = run_loop(&mut source, &BallPlatform, &config(5.0), &mut io);
@@ -554,71 +660,128 @@ mod tests {
         assert!(report.parked);
     }
 
-    /// With control input configured the vehicle is the driver's from the first step: until the
-    /// first packet it is held at full brake (the scenario's manoeuvre never drives), the watchdog
-    /// trips `--watchdog-ms` after the start, and the first packet hands over the controls.
+    /// With control input the vehicle is the driver's from the first step: held at full brake
+    /// until the first packet, the watchdog tripping `watchdog` after the start and again after
+    /// the last packet; a stop request then parks. On the fake clock every instant is known: a
+    /// step computes the packet of the next period, so packet k (time k·T) is computed at wall
+    /// time (k − 1)·T, and the watchdog (0.205 s, between whole periods) trips at the first step
+    /// more than 0.205 s after the start or the last accepted packet.
     #[test]
-    fn with_control_in_the_vehicle_is_braked_from_the_start_until_the_first_packet() {
-        let (source, report, packets) = drive_live(0.01, 3.0, |sender| {
-            // The driver's controller connects 0.6 s after the start, drives 0.3 s, then stop.
-            let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.0, fire: false };
-            std::thread::sleep(Duration::from_millis(600));
-            for k in 1..=30u32 {
-                sender.send(&control::encode(k, &drive)).unwrap();
-                std::thread::sleep(Duration::from_millis(10));
-            }
-        });
+    fn watchdog_hand_over_and_stop_on_the_fake_clock() {
+        let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.1, fire: false };
+        // 30 packets, one every 10 ms from 0.605 s, garbage between them.
+        let mut script = Vec::new();
+        for j in 0..30u32 {
+            let at = 0.605 + j as f64 * 0.01;
+            script.push((at, control::encode(j + 1, &drive).to_vec()));
+            script.push((at, b"garbage".to_vec()));
+        }
+        let mut cfg = config(100.0);
+        cfg.duration = None;
+        cfg.watchdog = 0.205;
+        let (source, report, datagrams) = run_fake(wild(1.0, 9.0), no_cost, &cfg, Some(script), Some(1.5));
+        let packets = decoded(&datagrams);
+        check_safe(&packets);
+        check_parked(&packets);
+        assert_eq!((report.skipped_periods, report.overruns), (0, 0));
+        assert_eq!(report.stop_reason, StopReason::Signal);
 
-        assert!(!source.drives.contains(&Drive::Scenario), "the scenario drove with --control-in");
-        let handed_over = source
-            .drives
-            .iter()
-            .position(|d| matches!(d, Drive::Driver(c) if c.throttle == 0.7f32 as f64))
-            .expect("the controls reached the source");
-        // Simulated time follows the wall clock (less any deadlines skipped after a stall of the
-        // machine): the first 0.6 s are before the driver connected.
-        let skipped = report.skipped_periods;
-        assert!(
-            handed_over as u64 + skipped >= 55,
-            "controls before the driver connected, at step {handed_over}"
-        );
-        assert!(source.drives[..handed_over].iter().all(|d| *d == Drive::Driver(Controls::BRAKE_TO_STOP)));
-        // The watchdog counts from the start: not tripped before 0.2 s, tripped well before the
-        // driver connected.
-        let lag = skipped as f64 * 0.01;
-        assert!(packets.iter().filter(|p| p.time <= 0.19 - lag).all(|p| p.status & status::WATCHDOG == 0));
-        let first_trip = packets.iter().find(|p| p.status & status::WATCHDOG != 0).expect("watchdog trip");
-        assert!(
-            (0.2 - lag..=0.45).contains(&first_trip.time),
-            "watchdog tripped at {} s ({lag} s skipped)",
-            first_trip.time
-        );
-        assert!(report.watchdog_trips >= 1);
-        assert_eq!(report.control.unwrap().accepted, 30);
+        // Full brake until the step at wall 0.61 s (the first poll after 0.605 s): step 61.
+        let first = source.drives.iter().position(|d| *d != Drive::Driver(Controls::BRAKE_TO_STOP)).unwrap();
+        assert_eq!(first, 61);
+        assert!(matches!(source.drives[61], Drive::Driver(c) if c.throttle == 0.7f32 as f64));
+        // Watchdog: packets 22 ..= 61 (computed at 0.21 .. 0.60 s), then again from the step more
+        // than 0.205 s after the last packet was taken in at 0.90 s: packet 112 on.
+        let tripped: Vec<usize> =
+            packets.iter().enumerate().filter(|(_, p)| p.status & status::WATCHDOG != 0).map(|(k, _)| k).collect();
+        assert_eq!(tripped[0], 22);
+        assert!(close(packets[22].time, 0.22));
+        assert_eq!(tripped.iter().take_while(|k| **k <= 61).count(), 40);
+        assert!(!tripped.contains(&62));
+        assert_eq!(tripped.iter().find(|k| **k > 62), Some(&112));
+        assert_eq!(report.watchdog_trips, 2);
+        let counts = report.control.unwrap();
+        assert_eq!((counts.accepted, counts.short), (30, 30));
+        // The stop raised at t = 1.5 s is seen at the next step: parking from packet 151.
+        let parking = packets.iter().position(|p| p.status & status::PARKING != 0).unwrap();
+        assert_eq!(parking, 151);
+        assert!(matches!(source.drives.last(), Some(Drive::Driver(c)) if *c == Controls::BRAKE_TO_STOP));
     }
 
+    /// The ramp flag is on exactly while 0 < t < ramp and the cue is scaled by the C¹ cubic.
     #[test]
-    fn stop_request_parks_and_watchdog_brakes_without_controls() {
-        let (source, report, packets) = drive_live(1.0, 9.0, |sender| {
-            // Drive for 0.3 s with garbage mixed in, go silent for 1.6 s (watchdog), then stop.
-            let drive = control::Controls { throttle: 0.7, brake: 0.0, steering: 0.1, fire: false };
-            for k in 1..=30u32 {
-                sender.send(&control::encode(k, &drive)).unwrap();
-                sender.send(b"garbage").unwrap();
-                std::thread::sleep(Duration::from_millis(10));
+    fn the_start_up_ramp_scales_the_cue_on_the_fake_clock() {
+        let mut cfg = config(0.6);
+        cfg.ramp = 0.3;
+        let (_, report, datagrams) = run_fake(wild(0.005, 2.0), no_cost, &cfg, None, None);
+        let packets = decoded(&datagrams);
+        check_safe(&packets);
+        check_smooth(&packets);
+        check_parked(&packets);
+        assert_eq!(report.limited_packets, 0, "a small cue needs no limiting");
+        for p in packets.iter().filter(|p| p.status & status::PARKING == 0).skip(1) {
+            let t = p.time;
+            let x = (t / 0.3).min(1.0);
+            let gain = x * x * (3.0 - 2.0 * x);
+            assert_eq!(p.status & status::RAMP != 0, t < 0.3 - 1e-9, "t = {t}");
+            let want = gain * 0.005 * (t * 2.0).sin();
+            assert!((p.pose[0] as f64 - want).abs() < 1e-7, "t = {t}: {} vs {want}", p.pose[0]);
+        }
+    }
+
+    /// A step longer than the period is an overrun (flagged on the packet it computed); a stall
+    /// of more than one period skips the deadlines it missed instead of sending a burst.
+    #[test]
+    fn overruns_and_stalls_on_the_fake_clock() {
+        fn cost(step: usize) -> Duration {
+            match step {
+                30 => Duration::from_millis(15),
+                60 => Duration::from_millis(35),
+                _ => Duration::from_micros(50),
             }
-            std::thread::sleep(Duration::from_millis(1600));
-        });
-        assert_eq!(report.stop_reason, StopReason::Signal);
-        assert_eq!(report.watchdog_trips, 1);
-        let counts = report.control.unwrap();
-        assert_eq!(counts.accepted, 30);
-        assert_eq!(counts.short, 30);
-        assert!(source.drives.iter().any(|d| matches!(d, Drive::Driver(c) if c.throttle == 0.7f32 as f64)));
-        assert!(matches!(source.drives.last(), Some(Drive::Driver(c)) if *c == Controls::BRAKE_TO_STOP));
-        let watchdog: Vec<_> = packets.iter().filter(|p| p.status & status::WATCHDOG != 0).collect();
-        assert!(watchdog.len() >= 100, "{} watchdog packets", watchdog.len());
-        // The watchdog eases the platform to neutral before the stop arrives.
-        assert!(watchdog.last().unwrap().pose.iter().all(|v| v.abs() < 1e-5));
+        }
+        let (_, report, datagrams) = run_fake(wild(0.01, 3.0), cost, &config(1.0), None, None);
+        let packets = decoded(&datagrams);
+        check_safe(&packets);
+        check_parked(&packets);
+        assert_eq!(report.overruns, 2);
+        let flagged: Vec<usize> =
+            packets.iter().enumerate().filter(|(_, p)| p.status & status::OVERRUN != 0).map(|(k, _)| k).collect();
+        // Step i computes packet i + 1.
+        assert_eq!(flagged, vec![31, 61]);
+        // 15 ms ends 5 ms past the next deadline: sent late, nothing skipped. 35 ms ends 25 ms past
+        // it: that deadline and the next two are skipped (3), the one after is kept.
+        assert_eq!(report.skipped_periods, 3);
+        assert_eq!(report.packets_sent as usize, packets.len());
+    }
+
+    /// At the end of the duration the platform eases to neutral with the parking effort.
+    #[test]
+    fn parking_after_the_duration_on_the_fake_clock() {
+        let (_, report, datagrams) = run_fake(wild(0.15, 6.0), no_cost, &config(0.8), None, None);
+        let packets = decoded(&datagrams);
+        check_safe(&packets);
+        check_parked(&packets);
+        assert_eq!(report.stop_reason, StopReason::Duration);
+        assert!(report.parked);
+        let first = packets.iter().position(|p| p.status & status::PARKING != 0).unwrap();
+        assert!(close(packets[first].time, 0.81), "{}", packets[first].time);
+        assert!(packets[first..].iter().all(|p| p.status & status::PARKING != 0));
+        // Within the hard speed and acceleration limits all the way down.
+        check_smooth(&packets[first - 1..]);
+        assert!(packets.len() - first > 10, "it took time to get to neutral");
+    }
+
+    /// The Moog format engages before the first position and parks after the last.
+    #[test]
+    fn moog_commands_frame_the_run() {
+        let mut cfg = config(0.3);
+        cfg.format = Format::Moog;
+        let (_, report, datagrams) = run_fake(wild(0.01, 3.0), no_cost, &cfg, None, None);
+        let words: Vec<u32> = datagrams.iter().map(|d| u32::from_be_bytes(d[0..4].try_into().unwrap())).collect();
+        assert_eq!(words[..2], [170, 180]);
+        assert_eq!(words[words.len() - 1], 210);
+        assert!(words[2..words.len() - 1].iter().all(|w| *w == 130));
+        assert_eq!(report.packets_sent as usize, datagrams.len() - 3);
     }
 }

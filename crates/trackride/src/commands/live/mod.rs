@@ -35,15 +35,27 @@ pub struct Args {
     /// Motion platform preset (`trackride platform list`); default: the documented default preset.
     #[arg(long)]
     pub platform: Option<String>,
+    /// Platform file (TOML, docs/motion.md) instead of a preset.
+    #[arg(long, conflicts_with = "platform")]
+    pub platform_file: Option<PathBuf>,
     /// Where platform packets go, HOST:PORT (e.g. 127.0.0.1:7400).
     #[arg(long, value_name = "HOST:PORT")]
     pub udp_out: String,
     /// Hz, packets per second (≤ 1000); the period must be a whole number of the scenario's dt.
     #[arg(long, default_value = "100", allow_hyphen_values = true)]
     pub rate: String,
-    /// Packet format: `trackride` (binary, CRC-checked) or `text` (one ASCII line per packet).
+    /// Packet format: `trackride` (binary, CRC-checked), `text` (one ASCII line per packet),
+    /// `moog` (Moog 6DOF2000E-class motion commands) or `flypt` (FlyPT Mover / SimTools text
+    /// axes laid out by --axis-format); docs/live.md.
     #[arg(long, default_value = "trackride")]
     pub format: String,
+    /// flypt: the line sent, with {surge} {sway} {heave} {roll} {pitch} {yaw} {seq} placeholders
+    /// and \n \r \t escapes, e.g. 'A{surge}B{sway}C{heave}D{roll}E{pitch}F{yaw}\n'.
+    #[arg(long, allow_hyphen_values = true)]
+    pub axis_format: Option<String>,
+    /// flypt: bits of each axis integer (0 ..= 2^bits − 1, neutral at mid-range).
+    #[arg(long, default_value = "16", allow_hyphen_values = true)]
+    pub axis_bits: String,
     /// Listen for driver control packets on HOST:PORT: the driver drives, and until the first
     /// packet the vehicle is held at full brake. Without it the scenario's manoeuvre drives.
     #[arg(long, value_name = "HOST:PORT")]
@@ -104,11 +116,23 @@ pub fn steps_per_packet(rate_text: &str, dt: f64) -> Result<u64> {
 
 pub fn run(args: Args) -> Result<()> {
     // Every flag is checked, and the model built, before a socket opens.
-    let format = match args.format.as_str() {
-        "trackride" => Format::Binary,
-        "text" => Format::Text,
-        other => return Err(usage(format!("--format: '{other}' is not one of trackride, text"))),
-    };
+    let format_name = args.format.as_str();
+    if !matches!(format_name, "trackride" | "text" | "moog" | "flypt") {
+        return Err(usage(format!("--format: '{format_name}' is not one of trackride, text, moog, flypt")));
+    }
+    if format_name == "flypt" && args.axis_format.is_none() {
+        return Err(usage("--axis-format: --format flypt needs the layout, e.g. 'A{surge}B{sway}C{heave}\\n'"));
+    }
+    if format_name != "flypt" && args.axis_format.is_some() {
+        return Err(usage("--axis-format: only applies to --format flypt"));
+    }
+    let axis_bits: u32 = args
+        .axis_bits
+        .trim()
+        .parse()
+        .ok()
+        .filter(|b| (1..=32).contains(b))
+        .ok_or_else(|| usage(format!("--axis-bits: '{}' is not a whole number 1 to 32", args.axis_bits)))?;
     let out_addr = socket_addr("--udp-out", &args.udp_out, false)?;
     let control_addr =
         args.control_in.as_deref().map(|t| socket_addr("--control-in", t, true)).transpose()?;
@@ -122,7 +146,23 @@ pub fn run(args: Args) -> Result<()> {
     let dt = loaded.scenario.dt;
     let steps = steps_per_packet(&args.rate, dt)?;
     let period = steps as f64 * dt;
-    let platform = source::PresetPlatform::named(args.platform.as_deref())?;
+    let platform = match &args.platform_file {
+        Some(path) => source::PresetPlatform { preset: crate::commands::platform::load_platform_file(path)? },
+        None => source::PresetPlatform::named(args.platform.as_deref())?,
+    };
+    let format = match format_name {
+        "trackride" => Format::Binary,
+        "text" => Format::Text,
+        "moog" => Format::Moog,
+        _ => {
+            let l = &platform.preset.limits;
+            let limit = std::array::from_fn(|i| l.excursion_max[i].max(-l.excursion_min[i]));
+            let text = args.axis_format.as_deref().unwrap_or_default();
+            Format::Flypt(
+                protocol::AxisLayout::parse(text, axis_bits, limit).map_err(|e| usage(format!("--axis-format: {e}")))?,
+            )
+        }
+    };
     // The scenario's manoeuvre ends with the scenario; a driver drives until stopped.
     let duration = duration.or(if control_addr.is_none() { Some(loaded.scenario.duration) } else { None });
 

@@ -23,6 +23,49 @@ impl Clock for SystemClock {
     }
 }
 
+/// A clock that moves only when slept on, polled or advanced: each `now()` costs `poll_cost`,
+/// each sleep overshoots by `sleep_overshoot`. Clones share the time, so a test's motion source
+/// can spend "compute time" on the clock the loop reads. `poll_cost` must be positive, or a wait
+/// that spins on the clock would never end.
+#[derive(Debug, Clone)]
+pub struct FakeClock {
+    now: std::rc::Rc<std::cell::Cell<Instant>>,
+    pub sleep_overshoot: Duration,
+    pub poll_cost: Duration,
+}
+
+impl FakeClock {
+    pub fn new(start: Instant, sleep_overshoot: Duration, poll_cost: Duration) -> Self {
+        Self { now: std::rc::Rc::new(std::cell::Cell::new(start)), sleep_overshoot, poll_cost }
+    }
+
+    /// Moves the time on by `d` (a step's computation, a stall).
+    pub fn advance(&self, d: Duration) {
+        self.now.set(self.now.get() + d);
+    }
+
+    /// Sets the time.
+    pub fn set(&self, t: Instant) {
+        self.now.set(t);
+    }
+
+    /// The time, without the cost of a poll.
+    pub fn peek(&self) -> Instant {
+        self.now.get()
+    }
+}
+
+impl Clock for FakeClock {
+    fn now(&self) -> Instant {
+        let t = self.now.get();
+        self.now.set(t + self.poll_cost);
+        t
+    }
+    fn sleep(&self, d: Duration) {
+        self.now.set(self.now.get() + d + self.sleep_overshoot);
+    }
+}
+
 /// What happened at one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tick {
@@ -94,34 +137,11 @@ impl Pacer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::cell::Cell;
-
-    /// A clock that advances only when slept on or polled, by a fixed overshoot per sleep.
-    struct FakeClock {
-        now: Cell<Instant>,
-        sleep_overshoot: Duration,
-        poll_cost: Duration,
-    }
-
-    impl Clock for FakeClock {
-        fn now(&self) -> Instant {
-            let t = self.now.get();
-            self.now.set(t + self.poll_cost);
-            t
-        }
-        fn sleep(&self, d: Duration) {
-            self.now.set(self.now.get() + d + self.sleep_overshoot);
-        }
-    }
 
     #[test]
     fn an_hour_at_one_kilohertz_does_not_drift() {
         let start = Instant::now();
-        let clock = FakeClock {
-            now: Cell::new(start),
-            sleep_overshoot: Duration::from_micros(90),
-            poll_cost: Duration::from_micros(2),
-        };
+        let clock = FakeClock::new(start, Duration::from_micros(90), Duration::from_micros(2));
         let mut pacer = Pacer::new(start, 1e-3, Duration::from_micros(100));
         let n = 3_600_000u64;
         let mut last = None;
@@ -143,20 +163,16 @@ mod tests {
     #[test]
     fn a_long_stall_skips_deadlines_instead_of_bursting() {
         let start = Instant::now();
-        let clock = FakeClock {
-            now: Cell::new(start),
-            sleep_overshoot: Duration::ZERO,
-            poll_cost: Duration::from_micros(1),
-        };
+        let clock = FakeClock::new(start, Duration::ZERO, Duration::from_micros(1));
         let mut pacer = Pacer::new(start, 0.01, Duration::from_micros(100));
         assert_eq!(pacer.wait(&clock).index, 0);
         // The step after tick 0 took 35 ms: deadlines 1, 2, 3 (10, 20, 30 ms) are gone; 4 is next.
-        clock.now.set(start + Duration::from_millis(35));
+        clock.set(start + Duration::from_millis(35));
         let tick = pacer.wait(&clock);
         assert_eq!((tick.index, tick.skipped), (4, 3));
         assert_eq!(tick.deadline, start + Duration::from_millis(40));
         // A small overrun is caught up without skipping: the next deadline is simply already due.
-        clock.now.set(start + Duration::from_millis(52));
+        clock.set(start + Duration::from_millis(52));
         let tick = pacer.wait(&clock);
         assert_eq!((tick.index, tick.skipped), (5, 0));
         let late = tick.lateness.as_secs_f64();

@@ -1,5 +1,5 @@
-//! The `[terrain]` table as a `terrain::Profile`: the base course (flat, ISO 8608 random road or a
-//! CSV file) with the obstacles added onto it.
+//! The `[terrain]` table as a `terrain::Profile`: the base course (flat, ISO 8608 random road, a
+//! CSV file or an OpenCRG road) with the obstacles added onto it.
 
 use anyhow::Result;
 use terrain::{Base, Feature, OnTracks, Placement, Profile, ProfileBuilder, RandomProfile, Roughness};
@@ -40,15 +40,20 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
             (Base::Random(road), t.length.unwrap_or(needed), t.spacing.unwrap_or(DEFAULT_SPACING))
         }
         _ => {
-            let relative = t.path.as_deref().unwrap_or(std::path::Path::new(""));
-            let path = loaded.base_dir.join(relative);
-            let shown = path.display().to_string();
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| usage(format!("{name}: [terrain] path: cannot read '{shown}': {e}")))?;
-            let course = terrain::import::parse_csv(&text, gauge).map_err(|e| match e {
-                terrain::TerrainError::Csv { line, reason } => usage(format!("{shown}:{line}: {reason}")),
-                other => usage(format!("{shown}: {other}")),
-            })?;
+            let course = if t.kind == "crg" {
+                let (road, shown) = crg_road(loaded)?.expect("type = 'crg'");
+                crg_track_lines(&road, &shown, gauge, t.track_offset.unwrap_or(0.0))?
+            } else {
+                let relative = t.path.as_deref().unwrap_or(std::path::Path::new(""));
+                let path = loaded.base_dir.join(relative);
+                let shown = path.display().to_string();
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| usage(format!("{name}: [terrain] path: cannot read '{shown}': {e}")))?;
+                terrain::import::parse_csv(&text, gauge).map_err(|e| match e {
+                    terrain::TerrainError::Csv { line, reason } => usage(format!("{shown}:{line}: {reason}")),
+                    other => usage(format!("{shown}: {other}")),
+                })?
+            };
             if t.obstacles.is_empty() {
                 return Ok(course);
             }
@@ -62,6 +67,29 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
         builder = builder.feature(feature(o), placement(o));
     }
     builder.build().map_err(|e| usage(format!("{name}: {}", describe(&e))))
+}
+
+/// The OpenCRG road of a `type = 'crg'` terrain, with the file name as messages show it; `None`
+/// for the other types.
+pub fn crg_road(loaded: &Loaded) -> Result<Option<(terrain::crg::CrgRoad, String)>> {
+    let t = &loaded.scenario.terrain;
+    if t.kind != "crg" {
+        return Ok(None);
+    }
+    let path = loaded.base_dir.join(t.path.as_deref().unwrap_or(std::path::Path::new("")));
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(&path)
+        .map_err(|e| usage(format!("{}: [terrain] path: cannot read '{shown}': {e}", loaded.name)))?;
+    let road = terrain::crg::parse(&bytes).map_err(|e| usage(format!("{shown}:{}: {}", e.line, e.reason)))?;
+    Ok(Some((road, shown)))
+}
+
+/// The two track lines of a CRG road as a profile; errors name the file and its line.
+pub fn crg_track_lines(road: &terrain::crg::CrgRoad, shown: &str, gauge: f64, offset: f64) -> Result<Profile> {
+    road.track_lines(gauge, offset).map_err(|e| match e {
+        terrain::TerrainError::Csv { line, reason } => usage(format!("{shown}:{line}: {reason}")),
+        other => usage(format!("{shown}: {other}")),
+    })
 }
 
 /// The terrain crate's error with its field spelled as the scenario key.

@@ -80,7 +80,8 @@ pub fn run(args: Args) -> Result<()> {
     let started = Instant::now();
     let summary = simulate(&loaded, ride.as_mut(), timing, &args.out, args.quiet)?;
     if let Some(name) = &args.platform {
-        crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?;
+        let preset = crate::commands::platform::platform_preset(name)?;
+        crate::commands::cue::cue_run_dir(&args.out, &preset, None, args.quiet)?;
     }
     if !args.quiet {
         let wall = started.elapsed().as_secs_f64();

@@ -27,7 +27,12 @@ pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
     let sc = &loaded.scenario;
     let params = vehicle_params(sc).map_err(|e| usage(format!("{name}: {e}")))?;
     let ground = super::course::build(loaded, params.track.gauge)?;
-    let sim = Simulation::new(params.clone(), ground, manoeuvre(sc), events(sc), sc.dt)
+    let mut drive = manoeuvre(sc);
+    // On an OpenCRG road the vehicle follows the road's reference line.
+    if let Some((road, _)) = super::course::crg_road(loaded)? {
+        drive.curvature = road.curvature_points();
+    }
+    let sim = Simulation::new(params.clone(), ground, drive, events(sc), sc.dt)
         .map_err(|e| usage(describe_build_error(name, &e)))?;
     Ok((sim, params))
 }

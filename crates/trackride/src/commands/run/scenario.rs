@@ -74,7 +74,7 @@ pub struct VehicleSpec {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TerrainSpec {
-    /// `flat` | `iso8608` | `file`.
+    /// `flat` | `iso8608` | `file` | `crg`.
     #[serde(rename = "type", default = "default_terrain_type")]
     pub kind: String,
     /// iso8608: ISO 8608 roughness class `A` .. `H`.
@@ -95,9 +95,14 @@ pub struct TerrainSpec {
     /// flat/iso8608: m, sample spacing (default 0.05).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spacing: Option<f64>,
-    /// file: CSV with header `s,z` or `s,z_left,z_right`, relative to the scenario file.
+    /// file: CSV with header `s,z` or `s,z_left,z_right`; crg: an ASAM OpenCRG road; relative to
+    /// the scenario file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathBuf>,
+    /// crg: m, lateral offset of the vehicle path from the CRG reference line, positive to the left
+    /// (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track_offset: Option<f64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<ObstacleSpec>,
 }
@@ -118,6 +123,7 @@ impl Default for TerrainSpec {
             length: None,
             spacing: None,
             path: None,
+            track_offset: None,
             obstacles: Vec::new(),
         }
     }
@@ -351,10 +357,11 @@ impl Scenario {
             match kind {
                 "flat" => &["length", "spacing"],
                 "iso8608" => &["class", "gd0", "waviness", "rms", "length", "spacing"],
+                "crg" => &["path", "track_offset"],
                 _ => &["path"],
             }
         };
-        let given: [(&str, bool); 7] = [
+        let given: [(&str, bool); 8] = [
             ("class", t.class.is_some()),
             ("gd0", t.gd0.is_some()),
             ("waviness", t.waviness.is_some()),
@@ -362,11 +369,12 @@ impl Scenario {
             ("length", t.length.is_some()),
             ("spacing", t.spacing.is_some()),
             ("path", t.path.is_some()),
+            ("track_offset", t.track_offset.is_some()),
         ];
         match t.kind.as_str() {
-            "flat" | "iso8608" | "file" => {}
+            "flat" | "iso8608" | "file" | "crg" => {}
             other => {
-                return Err(format!("[terrain] type: expected one of flat, iso8608, file, got '{other}'"))
+                return Err(format!("[terrain] type: expected one of flat, iso8608, file, crg, got '{other}'"))
             }
         }
         let allowed = keys_of(&t.kind);
@@ -400,8 +408,14 @@ impl Scenario {
                 positive("[terrain] rms", rms)?;
             }
         }
-        if t.kind == "file" && t.path.is_none() {
-            return Err("[terrain]: type = 'file' needs path".to_string());
+        if (t.kind == "file" || t.kind == "crg") && t.path.is_none() {
+            return Err(format!("[terrain]: type = '{}' needs path", t.kind));
+        }
+        if let Some(offset) = t.track_offset {
+            finite("[terrain] track_offset", offset)?;
+        }
+        if t.kind == "crg" && self.motion.curvature.is_some() {
+            return Err("[motion] curvature: the CRG road's reference line gives the path's curvature".to_string());
         }
         for (i, o) in t.obstacles.iter().enumerate() {
             validate_obstacle(i, o)?;
