@@ -30,8 +30,9 @@ SAMPLES = [
     "handmade_curved_banked_sloped.crg",
     "belgian_block.crg",
 ]
-# (gauge, track offset) in m: centred, off-centre, and track lines between long sections.
-TRACKS = [(2.0, 0.0), (2.159, 0.3), (1.1, -0.77)]
+# (gauge, track offset) in m: on long sections, and between them off-centre; all clear of the
+# missing values some samples mark at v = ±1.5 m.
+TRACKS = [(2.0, 0.0), (1.5, 0.2), (1.1, -0.4)]
 
 
 def binary():

@@ -645,13 +645,30 @@ impl CrgRoad {
 mod tests {
     use super::*;
 
-    const SMALL: &str = "$CT\nsmall road\n$\n$ROAD_CRG\nREFERENCE_LINE_START_U = 2.0\n\
-        REFERENCE_LINE_END_U = 4.0\nREFERENCE_LINE_INCREMENT = 1.0 ! m\n\
-        LONG_SECTION_V_RIGHT = -1.0\nLONG_SECTION_V_LEFT = 1.0\nLONG_SECTION_V_INCREMENT = 1.0\n$\n\
-        $KD_Definition\n#:LRFI\nD:reference line phi,rad\nD:long section 1,m\nD:long section 2,m\n\
-        D:long section 3,m\n$\n$$$$$$$$$$\n\
-        **unused** 0.0000000 1.0000000 2.0000000\n 0.1000000 0.0000000 1.0000000 2.0000000\n\
-         0.3000000 1.0000000 2.0000000 3.0000000\n";
+    const SMALL: &str = concat!(
+        "$CT\n",
+        "small road\n",
+        "$\n",
+        "$ROAD_CRG\n",
+        "REFERENCE_LINE_START_U = 2.0\n",
+        "REFERENCE_LINE_END_U = 4.0\n",
+        "REFERENCE_LINE_INCREMENT = 1.0 ! m\n",
+        "LONG_SECTION_V_RIGHT = -1.0\n",
+        "LONG_SECTION_V_LEFT = 1.0\n",
+        "LONG_SECTION_V_INCREMENT = 1.0\n",
+        "$\n",
+        "$KD_Definition\n",
+        "#:LRFI\n",
+        "D:reference line phi,rad\n",
+        "D:long section 1,m\n",
+        "D:long section 2,m\n",
+        "D:long section 3,m\n",
+        "$\n",
+        "$$$$$$$$$$\n",
+        "**unused** 0.0000000 1.0000000 2.0000000\n",
+        " 0.1000000 0.0000000 1.0000000 2.0000000\n",
+        " 0.3000000 1.0000000 2.0000000 3.0000000\n",
+    );
 
     fn message(text: &str) -> String {
         parse(text.as_bytes()).unwrap_err().to_string()

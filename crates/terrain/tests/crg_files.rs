@@ -27,7 +27,8 @@ fn every_sample_loads_with_the_size_its_header_states() {
         assert_eq!((road.cross_sections(), road.v.len()), (nu, nv), "{name}");
         assert_eq!(road.u_start, u0, "{name}");
         assert!((road.v[0] - right).abs() < 1e-9 && (road.v[nv - 1] - left).abs() < 1e-9, "{name}");
-        let p = road.track_lines(2.0, 0.2).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // v = ±1 m: on long sections, clear of the missing values some samples have at ±1.5 m.
+        let p = road.track_lines(2.0, 0.0).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(p.left.samples().len(), nu);
     }
 }
@@ -49,8 +50,26 @@ fn the_arc_turns_by_its_end_heading() {
 fn the_minimalist_file_equals_its_commented_twin() {
     let a = crg::parse(&sample("handmade_straight.crg")).unwrap();
     let b = crg::parse(&sample("handmade_straight_minimalist.crg")).unwrap();
-    assert_eq!(a.z, b.z);
     assert_eq!(a.v, b.v);
+    assert_eq!(a.z.len(), b.z.len());
+    // Both mark the same values missing (NaN), and agree on all others.
+    assert!(a.z.iter().zip(&b.z).all(|(x, y)| x == y || (x.is_nan() && y.is_nan())));
+    assert!(a.z.iter().any(|z| z.is_nan()));
+}
+
+#[test]
+fn a_track_over_the_samples_missing_values_names_their_line() {
+    let bytes = sample("handmade_straight.crg");
+    let text = String::from_utf8(bytes.clone()).unwrap();
+    // The first record that marks the outermost right long section (v = -1.5 m, its first field)
+    // missing, found here in the text.
+    let marker = text.lines().position(|l| l.starts_with("$$$$")).unwrap();
+    let line = text.lines().enumerate().skip(marker + 1).find(|(_, l)| l[..10].contains("missing")).unwrap().0 + 1;
+    let road = crg::parse(&bytes).unwrap();
+    // Gauge 2.6 m: the right track at v = -1.3 m interpolates towards the section at -1.5 m.
+    let e = road.track_lines(2.6, 0.0).unwrap_err().to_string();
+    assert!(e.starts_with(&format!("line {line}: ")), "{e}");
+    assert!(e.contains("missing value (NaN)"), "{e}");
 }
 
 #[test]

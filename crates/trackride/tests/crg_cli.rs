@@ -26,9 +26,9 @@ fn import_writes_both_track_lines() {
         "import-crg",
         sample("handmade_straight.crg").to_str().unwrap(),
         "--gauge",
-        "2",
+        "1.5",
         "--track-offset",
-        "0.5",
+        "0.25",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -36,7 +36,7 @@ fn import_writes_both_track_lines() {
     let rows = read_csv(&out);
     assert_eq!(rows.len(), 23);
     // Row 3 of the file (u = 2 m): long sections 0.0 0.0 0.0111111 0.0111111 0.0111111 0.0 0.0 at
-    // v = -1.5 .. 1.5 step 0.5. Left track at v = 1.5: 0; right track at v = -0.5: 0.0111111.
+    // v = -1.5 .. 1.5 step 0.5. Left track at v = 1.0: 0; right track at v = -0.5: 0.0111111.
     assert_eq!(rows[2][0], 2.0);
     assert_eq!(rows[2][1], 0.0);
     assert!((rows[2][2] - 0.0111111).abs() < 1e-12, "{:?}", rows[2]);
