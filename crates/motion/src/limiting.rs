@@ -772,7 +772,9 @@ pub mod guard {
         /// Replaces the last output by `pose` (the workspace's last resort), keeping the velocity
         /// consistent with the move actually made this step.
         pub fn replace_last(&mut self, pose: &[f64; 6]) {
-            for ((position, velocity), new) in self.position.iter_mut().zip(self.velocity.iter_mut()).zip(pose) {
+            for ((position, velocity), new) in
+                self.position.iter_mut().zip(self.velocity.iter_mut()).zip(pose)
+            {
                 *velocity += (new - *position) / self.period;
                 *position = *new;
             }
@@ -793,7 +795,8 @@ pub mod guard {
                 let lim = self.limits[axis];
                 let (p, v) = (self.position[axis], self.velocity[axis]);
                 let goal = if target[axis].is_finite() { target[axis].clamp(lim.min, lim.max) } else { 0.0 };
-                let (soft_v, soft_a) = (lim.velocity * effort.velocity, lim.acceleration * effort.acceleration);
+                let (soft_v, soft_a) =
+                    (lim.velocity * effort.velocity, lim.acceleration * effort.acceleration);
 
                 // Wanted: arrive this step if the soft acceleration allows it (a smooth cue inside the
                 // limits passes unchanged); otherwise close in on the target, matching its velocity,
@@ -810,8 +813,10 @@ pub mod guard {
                 };
 
                 // Allowed: the hard limits, which keep the axis inside its excursion range.
-                let upper =
-                    lim.velocity.min(braking_cap(lim.max - p, lim.acceleration, t)).min(v + lim.acceleration * t);
+                let upper = lim
+                    .velocity
+                    .min(braking_cap(lim.max - p, lim.acceleration, t))
+                    .min(v + lim.acceleration * t);
                 let lower = (-lim.velocity)
                     .max(-braking_cap(p - lim.min, lim.acceleration, t))
                     .max(v - lim.acceleration * t);

@@ -162,12 +162,18 @@ fn parse_header(bytes: &[u8]) -> Result<(Header, usize, &[u8]), CrgError> {
         match section {
             Section::RoadCrg => {
                 let Some((key, value)) = content.split_once('=') else {
-                    return Err(err(line_no, format!("expected KEY = VALUE in $ROAD_CRG, found '{content}'")));
+                    return Err(err(
+                        line_no,
+                        format!("expected KEY = VALUE in $ROAD_CRG, found '{content}'"),
+                    ));
                 };
                 let key = key.trim().to_ascii_lowercase();
                 let value_text = value.trim();
                 let value = number(value_text).filter(|v| v.is_finite()).ok_or_else(|| {
-                    err(line_no, format!("{}: '{value_text}' is not a finite number", key.to_ascii_uppercase()))
+                    err(
+                        line_no,
+                        format!("{}: '{value_text}' is not a finite number", key.to_ascii_uppercase()),
+                    )
                 })?;
                 h.keys.push((key, value, line_no));
             }
@@ -214,9 +220,10 @@ fn definition_line(h: &mut Header, content: &str, line: usize) -> Result<(), Crg
         let rest = rest.trim();
         if let Some(at) = rest.strip_prefix("at") {
             let value = at.trim().strip_prefix('v').map(str::trim).and_then(|t| t.strip_prefix('='));
-            let v = value.and_then(|t| number(t.trim())).filter(|v| v.is_finite()).ok_or_else(|| {
-                err(line, format!("long section position '{rest}' is not 'at v = NUMBER'"))
-            })?;
+            let v = value
+                .and_then(|t| number(t.trim()))
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| err(line, format!("long section position '{rest}' is not 'at v = NUMBER'")))?;
             h.by_position.push((v, index));
         } else {
             let n = number(rest)
@@ -258,8 +265,10 @@ struct Records {
 fn build(h: &Header, data_line: usize, data: &[u8]) -> Result<CrgRoad, CrgError> {
     let kd_line = h.kd_line.unwrap_or(data_line);
     let road_line = h.road_crg_line.unwrap_or(data_line);
-    let (format_line, format) =
-        h.format.clone().ok_or_else(|| err(kd_line, "$KD_Definition has no data format line (e.g. '#:LRFI')"))?;
+    let (format_line, format) = h
+        .format
+        .clone()
+        .ok_or_else(|| err(kd_line, "$KD_Definition has no data format line (e.g. '#:LRFI')"))?;
     let _ = format_line;
     let n_channels = h.channels.len();
     if !h.by_position.is_empty() && !h.by_number.is_empty() {
@@ -288,11 +297,16 @@ fn build(h: &Header, data_line: usize, data: &[u8]) -> Result<CrgRoad, CrgError>
         if sections.windows(2).any(|w| w[1].0 - w[0].0 <= 1e-9) {
             return Err(err(kd_line, "two long sections at the same v"));
         }
-        for (key, found, at) in [("LONG_SECTION_V_RIGHT", right, sections[0].0), ("LONG_SECTION_V_LEFT", left, sections[nv - 1].0)]
-        {
+        for (key, found, at) in [
+            ("LONG_SECTION_V_RIGHT", right, sections[0].0),
+            ("LONG_SECTION_V_LEFT", left, sections[nv - 1].0),
+        ] {
             if let Some((value, line)) = found {
                 if (value - at).abs() > 1e-3 {
-                    return Err(err(line, format!("{key} = {value} m but the long sections end at v = {at} m")));
+                    return Err(err(
+                        line,
+                        format!("{key} = {value} m but the long sections end at v = {at} m"),
+                    ));
                 }
             }
         }
@@ -325,7 +339,10 @@ fn build(h: &Header, data_line: usize, data: &[u8]) -> Result<CrgRoad, CrgError>
             }
             (None, Some((r, _)), Some((l, line))) => {
                 if l <= r {
-                    return Err(err(line, format!("LONG_SECTION_V_LEFT = {l} m is not left of _RIGHT = {r} m")));
+                    return Err(err(
+                        line,
+                        format!("LONG_SECTION_V_LEFT = {l} m is not left of _RIGHT = {r} m"),
+                    ));
                 }
                 (l - r) / span
             }
@@ -418,7 +435,8 @@ fn build(h: &Header, data_line: usize, data: &[u8]) -> Result<CrgRoad, CrgError>
     let banking = channel_series(Channel::Banking, 0, "banking")?
         .unwrap_or_else(|| vec![h.key("reference_line_start_b").map_or(0.0, |k| k.0); nu]);
     let z0 = h.key("reference_line_start_z").map_or(0.0, |k| k.0);
-    let slopes = slope.clone().unwrap_or_else(|| vec![h.key("reference_line_start_s").map_or(0.0, |k| k.0); nu - 1]);
+    let slopes =
+        slope.clone().unwrap_or_else(|| vec![h.key("reference_line_start_s").map_or(0.0, |k| k.0); nu - 1]);
     let mut z_reference = Vec::with_capacity(nu);
     z_reference.push(z0);
     for s in &slopes {
@@ -431,7 +449,17 @@ fn build(h: &Header, data_line: usize, data: &[u8]) -> Result<CrgRoad, CrgError>
             *zr += error * i as f64 / (nu - 1) as f64;
         }
     }
-    Ok(CrgRoad { u_start, u_increment: inc, v, z, z_reference, banking, heading, record_lines: records.lines, binary })
+    Ok(CrgRoad {
+        u_start,
+        u_increment: inc,
+        v,
+        z,
+        z_reference,
+        banking,
+        heading,
+        record_lines: records.lines,
+        binary,
+    })
 }
 
 /// Text records: fixed-width fields, each record starting on a new line and wrapped at 80
@@ -466,7 +494,10 @@ fn text_records(data: &[u8], n: usize, width: usize, data_line: usize) -> Result
         if fields < wanted && in_record < n {
             return Err(err(
                 line_no,
-                format!("truncated record: {} of {n} values (a record wraps only after {per_line})", in_record),
+                format!(
+                    "truncated record: {} of {n} values (a record wraps only after {per_line})",
+                    in_record
+                ),
             ));
         }
         if in_record == n {
@@ -606,7 +637,9 @@ impl CrgRoad {
                     };
                     return Err(TerrainError::Csv {
                         line,
-                        reason: format!("{what} (u = {u} m): missing value (NaN) under the {side} track at v = {v} m"),
+                        reason: format!(
+                            "{what} (u = {u} m): missing value (NaN) under the {side} track at v = {v} m"
+                        ),
                     });
                 }
                 out.push(z);
@@ -699,7 +732,11 @@ mod tests {
         let half = format!("{} 0.3000000 1.0000000\n", truncated);
         assert!(message(&half).starts_with("line 22: truncated"), "{}", message(&half));
         let inconsistent = SMALL.replace("LONG_SECTION_V_INCREMENT = 1.0", "LONG_SECTION_V_INCREMENT = 0.7");
-        assert!(message(&inconsistent).starts_with("line 10: inconsistent increments"), "{}", message(&inconsistent));
+        assert!(
+            message(&inconsistent).starts_with("line 10: inconsistent increments"),
+            "{}",
+            message(&inconsistent)
+        );
         let uneven = SMALL.replace("END_U = 4.0", "END_U = 4.5");
         assert!(message(&uneven).starts_with("line 6: inconsistent increments"));
         let bad_value = SMALL.replace("START_U = 2.0", "START_U = two");
@@ -712,7 +749,10 @@ mod tests {
         let road = parse(holed.as_bytes()).unwrap();
         // The right track line runs over the hole; a narrow vehicle on the left does not.
         let e = road.track_lines(1.0, 0.0).unwrap_err().to_string();
-        assert!(e.starts_with("line 21: cross section 2 (u = 3 m): missing value (NaN) under the right track"), "{e}");
+        assert!(
+            e.starts_with("line 21: cross section 2 (u = 3 m): missing value (NaN) under the right track"),
+            "{e}"
+        );
         assert!(road.track_lines(1.0, 0.5).is_ok());
         let e = road.track_lines(3.0, 0.0).unwrap_err().to_string();
         assert!(e.contains("leave the road"), "{e}");

@@ -64,7 +64,8 @@ fn a_track_over_the_samples_missing_values_names_their_line() {
     // The first record that marks the outermost right long section (v = -1.5 m, its first field)
     // missing, found here in the text.
     let marker = text.lines().position(|l| l.starts_with("$$$$")).unwrap();
-    let line = text.lines().enumerate().skip(marker + 1).find(|(_, l)| l[..10].contains("missing")).unwrap().0 + 1;
+    let line =
+        text.lines().enumerate().skip(marker + 1).find(|(_, l)| l[..10].contains("missing")).unwrap().0 + 1;
     let road = crg::parse(&bytes).unwrap();
     // Gauge 2.6 m: the right track at v = -1.3 m interpolates towards the section at -1.5 m.
     let e = road.track_lines(2.6, 0.0).unwrap_err().to_string();

@@ -86,7 +86,10 @@ fn bad_files_name_file_and_line() {
     // Inconsistent increments: 7 long sections cannot span -1.5..1.5 at 0.4 m.
     let bad_inc = good.replace("LONG_SECTION_V_INCREMENT = 0.50", "LONG_SECTION_V_INCREMENT = 0.40");
     assert_ne!(bad_inc, good);
-    bad_file(&bad_inc, &[&format!("bad.crg:{}:", line_of("LONG_SECTION_V_INCREMENT")), "inconsistent increments"]);
+    bad_file(
+        &bad_inc,
+        &[&format!("bad.crg:{}:", line_of("LONG_SECTION_V_INCREMENT")), "inconsistent increments"],
+    );
 
     // A NaN marker under the right track (v = -1 m, long section 2) on the record of u = 5 m.
     let data = line_of("$$$$");
@@ -103,8 +106,13 @@ fn bad_files_name_file_and_line() {
 fn circle_heading(s: f64) -> f64 {
     let text = std::fs::read_to_string(sample("handmade_circle.crg")).unwrap();
     let data = text.split_once("$$$$").unwrap().1;
-    let mut phi: Vec<f64> =
-        data.lines().skip(1).filter(|l| !l.trim().is_empty()).skip(1).map(|l| l[..10].trim().parse().unwrap()).collect();
+    let mut phi: Vec<f64> = data
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .skip(1)
+        .map(|l| l[..10].trim().parse().unwrap())
+        .collect();
     for i in 1..phi.len() {
         while phi[i] - phi[i - 1] > std::f64::consts::PI {
             phi[i] -= std::f64::consts::TAU;
@@ -146,7 +154,8 @@ fn a_curved_crg_road_steers_the_vehicle_along_its_reference_line() {
             continue;
         }
         let expected = circle_heading(s);
-        let diff = (yaw - expected + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        let diff =
+            (yaw - expected + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
         assert!(diff.abs() < 0.05, "s = {s} m: yaw {yaw} rad, reference line {expected} rad");
         checked += 1;
     }

@@ -23,7 +23,18 @@ fn receiver() -> (UdpSocket, String) {
 fn run(format: &str, extra: &[&str]) -> Vec<Vec<u8>> {
     let (socket, addr) = receiver();
     let mut child = command()
-        .args(["live", "--test-signal", "--udp-out", &addr, "--rate", "50", "--duration", "1.5", "--ramp", "0.2"])
+        .args([
+            "live",
+            "--test-signal",
+            "--udp-out",
+            &addr,
+            "--rate",
+            "50",
+            "--duration",
+            "1.5",
+            "--ramp",
+            "0.2",
+        ])
         .args(["--quiet", "--format", format])
         .args(extra)
         .arg(scenario_path())
@@ -104,7 +115,12 @@ fn flypt_lines_follow_the_layout_and_recover_the_pose_to_the_bit_range() {
     let bits = 12u32;
     let datagrams = run(
         "flypt",
-        &["--axis-format", "A{surge}B{sway}C{heave}D{roll}E{pitch}F{yaw}S{seq}\\n", "--axis-bits", &bits.to_string()],
+        &[
+            "--axis-format",
+            "A{surge}B{sway}C{heave}D{roll}E{pitch}F{yaw}S{seq}\\n",
+            "--axis-bits",
+            &bits.to_string(),
+        ],
     );
     let reference = reference_poses();
     assert_eq!(datagrams.len(), reference.len());
@@ -153,6 +169,10 @@ fn a_bad_axis_format_is_refused_before_any_packet() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--axis-format") && err.contains("unknown placeholder"), "{err}");
     assert!(socket.recv(&mut [0u8; 64]).is_err(), "no packet sent");
-    let o = command().args(["live", "--test-signal", "--udp-out", &addr, "--format", "flypt"]).arg(scenario_path()).output().unwrap();
+    let o = command()
+        .args(["live", "--test-signal", "--udp-out", &addr, "--format", "flypt"])
+        .arg(scenario_path())
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2), "flypt without --axis-format");
 }

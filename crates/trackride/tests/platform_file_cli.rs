@@ -70,7 +70,8 @@ fn inverse_kinematics_of_an_own_geometry_matches_vector_algebra() {
     let file = write(dir.path(), "rig.toml", OWN);
     let pose = [0.03, -0.02, 0.05, 0.04, -0.06, 0.08];
     let pose_text: Vec<String> = pose.iter().map(|v| v.to_string()).collect();
-    let out = trackride(&["platform", "ik", "--platform-file", &file, "--pose", &pose_text.join(","), "--json"]);
+    let out =
+        trackride(&["platform", "ik", "--platform-file", &file, "--pose", &pose_text.join(","), "--json"]);
     assert_success(&out);
     let json: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
     let legs: Vec<f64> = json["legs"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
@@ -102,7 +103,8 @@ fn inverse_kinematics_of_an_own_geometry_matches_vector_algebra() {
     }
     // And forward kinematics takes those legs back to the pose.
     let legs_text: Vec<String> = legs.iter().map(|v| v.to_string()).collect();
-    let out = trackride(&["platform", "fk", "--platform-file", &file, "--legs", &legs_text.join(","), "--json"]);
+    let out =
+        trackride(&["platform", "fk", "--platform-file", &file, "--legs", &legs_text.join(","), "--json"]);
     assert_success(&out);
     let json: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
     for (i, v) in json["pose"].as_array().unwrap().iter().enumerate() {
@@ -141,23 +143,21 @@ fn bad(text: &str, expected: &[&str]) {
 #[test]
 fn bad_platform_files_name_file_line_and_key() {
     let line_of = |needle: &str| OWN.lines().position(|l| l.starts_with(needle)).unwrap() + 1;
-    bad(&OWN.replace("leg_min = 0.70", "leg_min = 0.70\nstroke = 0.6"), &[
-        &format!("rig.toml:{}:", line_of("leg_min") + 1),
-        "[geometry]",
-        "unknown key 'stroke'",
-    ]);
+    bad(
+        &OWN.replace("leg_min = 0.70", "leg_min = 0.70\nstroke = 0.6"),
+        &[&format!("rig.toml:{}:", line_of("leg_min") + 1), "[geometry]", "unknown key 'stroke'"],
+    );
     bad(&OWN.replace("acceleration = 8.0\n", ""), &["rig.toml:", "missing key 'acceleration'"]);
-    bad(&OWN.replace("leg_max = 1.30", "leg_max = 0.5"), &[
-        &format!("rig.toml:{}:", line_of("leg_max")),
-        "geometry.leg_max",
-        "greater than leg_min",
-    ]);
-    bad(&OWN.replace("velocity = 0.4\n", "velocity = -0.4\n"), &[
-        &format!("rig.toml:{}:", line_of("velocity = 0.4")),
-        "actuator.velocity",
-    ]);
-    bad(&OWN.replace("neutral_height = 0.85", "neutral_height = \"high\""), &[
-        &format!("rig.toml:{}:", line_of("neutral_height")),
-        "neutral_height",
-    ]);
+    bad(
+        &OWN.replace("leg_max = 1.30", "leg_max = 0.5"),
+        &[&format!("rig.toml:{}:", line_of("leg_max")), "geometry.leg_max", "greater than leg_min"],
+    );
+    bad(
+        &OWN.replace("velocity = 0.4\n", "velocity = -0.4\n"),
+        &[&format!("rig.toml:{}:", line_of("velocity = 0.4")), "actuator.velocity"],
+    );
+    bad(
+        &OWN.replace("neutral_height = 0.85", "neutral_height = \"high\""),
+        &[&format!("rig.toml:{}:", line_of("neutral_height")), "neutral_height"],
+    );
 }

@@ -147,7 +147,9 @@ pub struct JointGeometry {
 impl JointGeometry {
     /// Checks values one by one; the error names the field as the platform file spells it.
     pub fn validate(&self) -> Result<(), HexapodError> {
-        for (field, joints) in [("base_joints", &self.base_joints), ("platform_joints", &self.platform_joints)] {
+        for (field, joints) in
+            [("base_joints", &self.base_joints), ("platform_joints", &self.platform_joints)]
+        {
             if let Some(&value) = joints.iter().flatten().find(|v| !v.is_finite()) {
                 return Err(HexapodError::InvalidGeometry { field, requirement: "finite", value });
             }

@@ -47,7 +47,9 @@ impl PlatformFile {
             key: format!("limits.{}", e.field),
             message: format!("item {} ({}) must be {}, got {}", e.axis + 1, e.dof, e.requirement, e.value),
         })?;
-        for (key, value) in [("velocity", self.actuator.velocity), ("acceleration", self.actuator.acceleration)] {
+        for (key, value) in
+            [("velocity", self.actuator.velocity), ("acceleration", self.actuator.acceleration)]
+        {
             if !(value.is_finite() && value > 0.0) {
                 return Err(PlatformFileError {
                     key: format!("actuator.{key}"),
@@ -177,7 +179,10 @@ mod tests {
         let e = parse(&text).unwrap_err().to_string();
         assert!(e.starts_with("geometry.leg_max: must be greater than leg_min"), "{e}");
         let text = presets::DEFAULT_PLATFORM_TOML.replace("velocity = 0.5\n", "velocity = -1.0\n");
-        assert_eq!(parse(&text).unwrap_err().to_string(), "actuator.velocity: must be positive and finite, got -1");
+        assert_eq!(
+            parse(&text).unwrap_err().to_string(),
+            "actuator.velocity: must be positive and finite, got -1"
+        );
         let text = presets::DEFAULT_PLATFORM_TOML.replace("leg_min", "leg_minimum");
         assert!(matches!(parse(&text), Err(ParseError::Toml(_))));
     }

@@ -90,7 +90,9 @@ mod tests {
         for i in 0..6 {
             for k in 0..3 {
                 assert!((from_file.base_joints()[i][k] - from_layout.base_joints()[i][k]).abs() < 1e-15);
-                assert!((from_file.platform_joints()[i][k] - from_layout.platform_joints()[i][k]).abs() < 1e-15);
+                assert!(
+                    (from_file.platform_joints()[i][k] - from_layout.platform_joints()[i][k]).abs() < 1e-15
+                );
             }
         }
         assert_eq!(from_file.params().leg_max, layout_6dof2000e().leg_max);

@@ -16,12 +16,12 @@ use motion::{Cueing, LimitCounts, LimiterParams, Pose, WashoutFile, WashoutParam
 use serde_json::json;
 
 use crate::commands::platform::select;
-use motion::Platform;
 use crate::error::usage;
 use crate::output::{check_output_path, write_atomic, write_json, AtomicFile};
 use crate::plot::{render_svg, thin, Chart, Series, LINE_POINTS};
 use crate::progress;
 use crate::table::Table;
+use motion::Platform;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

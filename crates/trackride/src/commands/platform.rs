@@ -81,8 +81,8 @@ pub fn select(preset: &str, file: Option<&Path>) -> Result<Platform> {
 /// line naming the file, the line and the key (exit 2).
 pub fn load_platform_file(path: &Path) -> Result<Platform> {
     let name = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| usage(format!("--platform-file: cannot read '{name}': {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| usage(format!("--platform-file: cannot read '{name}': {e}")))?;
     match presets::file::parse(&text) {
         Ok(p) => Ok(p),
         Err(presets::file::ParseError::Toml(e)) => {

@@ -561,12 +561,17 @@ mod tests {
     ) -> (Wild, Report, Vec<Vec<u8>>) {
         let clock = FakeClock::new(Instant::now(), Duration::from_micros(20), Duration::from_micros(1));
         let stop = Arc::new(AtomicBool::new(false));
-        let mut source =
-            OnFakeClock { wild: source, clock: clock.clone(), cost, stop_at: stop_at.map(|t| (t, Arc::clone(&stop))) };
+        let mut source = OnFakeClock {
+            wild: source,
+            clock: clock.clone(),
+            cost,
+            stop_at: stop_at.map(|t| (t, Arc::clone(&stop))),
+        };
         let mut sink = Recorder::default();
         let mut control =
             controls.map(|script| ScriptedControls { script, next: 0, state: ControlState::new() });
-        let report = run_loop_with(&mut source, &BallPlatform, cfg, &clock, &mut sink, control.as_mut(), &stop);
+        let report =
+            run_loop_with(&mut source, &BallPlatform, cfg, &clock, &mut sink, control.as_mut(), &stop);
         (source.wild, report, sink.0)
     }
 
@@ -692,8 +697,12 @@ mod tests {
         assert!(matches!(source.drives[61], Drive::Driver(c) if c.throttle == 0.7f32 as f64));
         // Watchdog: packets 22 ..= 61 (computed at 0.21 .. 0.60 s), then again from the step more
         // than 0.205 s after the last packet was taken in at 0.90 s: packet 112 on.
-        let tripped: Vec<usize> =
-            packets.iter().enumerate().filter(|(_, p)| p.status & status::WATCHDOG != 0).map(|(k, _)| k).collect();
+        let tripped: Vec<usize> = packets
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.status & status::WATCHDOG != 0)
+            .map(|(k, _)| k)
+            .collect();
         assert_eq!(tripped[0], 22);
         assert!(close(packets[22].time, 0.22));
         assert_eq!(tripped.iter().take_while(|k| **k <= 61).count(), 40);
@@ -745,8 +754,12 @@ mod tests {
         check_safe(&packets);
         check_parked(&packets);
         assert_eq!(report.overruns, 2);
-        let flagged: Vec<usize> =
-            packets.iter().enumerate().filter(|(_, p)| p.status & status::OVERRUN != 0).map(|(k, _)| k).collect();
+        let flagged: Vec<usize> = packets
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.status & status::OVERRUN != 0)
+            .map(|(k, _)| k)
+            .collect();
         // Step i computes packet i + 1.
         assert_eq!(flagged, vec![31, 61]);
         // 15 ms ends 5 ms past the next deadline: sent late, nothing skipped. 35 ms ends 25 ms past
@@ -778,7 +791,8 @@ mod tests {
         let mut cfg = config(0.3);
         cfg.format = Format::Moog;
         let (_, report, datagrams) = run_fake(wild(0.01, 3.0), no_cost, &cfg, None, None);
-        let words: Vec<u32> = datagrams.iter().map(|d| u32::from_be_bytes(d[0..4].try_into().unwrap())).collect();
+        let words: Vec<u32> =
+            datagrams.iter().map(|d| u32::from_be_bytes(d[0..4].try_into().unwrap())).collect();
         assert_eq!(words[..2], [170, 180]);
         assert_eq!(words[words.len() - 1], 210);
         assert!(words[2..words.len() - 1].iter().all(|w| *w == 130));

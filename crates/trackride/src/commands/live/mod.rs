@@ -121,18 +121,17 @@ pub fn run(args: Args) -> Result<()> {
         return Err(usage(format!("--format: '{format_name}' is not one of trackride, text, moog, flypt")));
     }
     if format_name == "flypt" && args.axis_format.is_none() {
-        return Err(usage("--axis-format: --format flypt needs the layout, e.g. 'A{surge}B{sway}C{heave}\\n'"));
+        return Err(usage(
+            "--axis-format: --format flypt needs the layout, e.g. 'A{surge}B{sway}C{heave}\\n'",
+        ));
     }
     if format_name != "flypt" && args.axis_format.is_some() {
         return Err(usage("--axis-format: only applies to --format flypt"));
     }
-    let axis_bits: u32 = args
-        .axis_bits
-        .trim()
-        .parse()
-        .ok()
-        .filter(|b| (1..=32).contains(b))
-        .ok_or_else(|| usage(format!("--axis-bits: '{}' is not a whole number 1 to 32", args.axis_bits)))?;
+    let axis_bits: u32 =
+        args.axis_bits.trim().parse().ok().filter(|b| (1..=32).contains(b)).ok_or_else(|| {
+            usage(format!("--axis-bits: '{}' is not a whole number 1 to 32", args.axis_bits))
+        })?;
     let out_addr = socket_addr("--udp-out", &args.udp_out, false)?;
     let control_addr =
         args.control_in.as_deref().map(|t| socket_addr("--control-in", t, true)).transpose()?;
@@ -159,7 +158,8 @@ pub fn run(args: Args) -> Result<()> {
             let limit = std::array::from_fn(|i| l.excursion_max[i].max(-l.excursion_min[i]));
             let text = args.axis_format.as_deref().unwrap_or_default();
             Format::Flypt(
-                protocol::AxisLayout::parse(text, axis_bits, limit).map_err(|e| usage(format!("--axis-format: {e}")))?,
+                protocol::AxisLayout::parse(text, axis_bits, limit)
+                    .map_err(|e| usage(format!("--axis-format: {e}")))?,
             )
         }
     };

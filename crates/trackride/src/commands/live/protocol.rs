@@ -165,7 +165,8 @@ pub mod moog {
             return None;
         }
         let word = u32::from_be_bytes(bytes[0..4].try_into().ok()?);
-        let dofs: [f32; 6] = std::array::from_fn(|i| f32::from_be_bytes(bytes[4 + 4 * i..8 + 4 * i].try_into().unwrap()));
+        let dofs: [f32; 6] =
+            std::array::from_fn(|i| f32::from_be_bytes(bytes[4 + 4 * i..8 + 4 * i].try_into().unwrap()));
         Some((word, pose(&dofs)))
     }
 }
@@ -212,7 +213,12 @@ impl AxisLayout {
                     Some('r') => literal.push('\r'),
                     Some('t') => literal.push('\t'),
                     Some('\\') => literal.push('\\'),
-                    other => return Err(format!("unknown escape '\\{}'", other.map(String::from).unwrap_or_default())),
+                    other => {
+                        return Err(format!(
+                            "unknown escape '\\{}'",
+                            other.map(String::from).unwrap_or_default()
+                        ))
+                    }
                 },
                 '{' if chars.peek() == Some(&'{') => {
                     chars.next();

@@ -85,7 +85,12 @@ pub fn crg_road(loaded: &Loaded) -> Result<Option<(terrain::crg::CrgRoad, String
 }
 
 /// The two track lines of a CRG road as a profile; errors name the file and its line.
-pub fn crg_track_lines(road: &terrain::crg::CrgRoad, shown: &str, gauge: f64, offset: f64) -> Result<Profile> {
+pub fn crg_track_lines(
+    road: &terrain::crg::CrgRoad,
+    shown: &str,
+    gauge: f64,
+    offset: f64,
+) -> Result<Profile> {
     road.track_lines(gauge, offset).map_err(|e| match e {
         terrain::TerrainError::Csv { line, reason } => usage(format!("{shown}:{line}: {reason}")),
         other => usage(format!("{shown}: {other}")),

@@ -374,7 +374,9 @@ impl Scenario {
         match t.kind.as_str() {
             "flat" | "iso8608" | "file" | "crg" => {}
             other => {
-                return Err(format!("[terrain] type: expected one of flat, iso8608, file, crg, got '{other}'"))
+                return Err(format!(
+                    "[terrain] type: expected one of flat, iso8608, file, crg, got '{other}'"
+                ))
             }
         }
         let allowed = keys_of(&t.kind);
@@ -415,7 +417,9 @@ impl Scenario {
             finite("[terrain] track_offset", offset)?;
         }
         if t.kind == "crg" && self.motion.curvature.is_some() {
-            return Err("[motion] curvature: the CRG road's reference line gives the path's curvature".to_string());
+            return Err(
+                "[motion] curvature: the CRG road's reference line gives the path's curvature".to_string()
+            );
         }
         for (i, o) in t.obstacles.iter().enumerate() {
             validate_obstacle(i, o)?;
