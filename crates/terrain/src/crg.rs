@@ -653,10 +653,12 @@ impl CrgRoad {
     }
 
     /// Path curvature of the reference line as (s, κ) points, s = u - `u_start`, κ in 1/m (> 0
-    /// turning left): the heading change over each inner cross section divided by the increment.
-    /// Empty for a straight reference line.
+    /// turning left), linear between the points: the heading change over each inner cross section
+    /// (wrapped to ±π) divided by the increment there, and zero at both ends of the road. Its
+    /// integral is the polyline's heading taken as linear between segment midpoints (the heading
+    /// of the first segment at the start, of the last at the end). Empty for a straight line.
     pub fn curvature_points(&self) -> Vec<(f64, f64)> {
-        let points: Vec<(f64, f64)> = self
+        let inner: Vec<(f64, f64)> = self
             .heading
             .windows(2)
             .enumerate()
@@ -666,11 +668,11 @@ impl CrgRoad {
                 ((i + 1) as f64 * self.u_increment, turn / self.u_increment)
             })
             .collect();
-        if points.iter().all(|p| p.1 == 0.0) {
-            Vec::new()
-        } else {
-            points
+        if inner.iter().all(|p| p.1 == 0.0) {
+            return Vec::new();
         }
+        let end = (self.cross_sections() - 1) as f64 * self.u_increment;
+        std::iter::once((0.0, 0.0)).chain(inner).chain(std::iter::once((end, 0.0))).collect()
     }
 }
 
@@ -719,9 +721,11 @@ mod tests {
         let p = road.track_lines(1.0, 0.0).unwrap();
         assert_eq!(p.left.samples(), &[1.5, 1.5, 2.5]);
         assert_eq!(p.right.samples(), &[0.5, 0.5, 1.5]);
+        // Zero at both ends, the turn of 0.2 rad over the 1 m increment at the inner cross section.
         let k = road.curvature_points();
-        assert_eq!(k.len(), 1);
-        assert!((k[0].1 - 0.2).abs() < 1e-12 && k[0].0 == 1.0);
+        assert_eq!(k.len(), 3);
+        assert_eq!((k[0], k[2]), ((0.0, 0.0), (2.0, 0.0)));
+        assert!((k[1].1 - 0.2).abs() < 1e-12 && k[1].0 == 1.0);
     }
 
     #[test]

@@ -38,8 +38,9 @@ fn the_arc_turns_by_its_end_heading() {
     let road = crg::parse(&sample("handmade_arc.crg")).unwrap();
     // REFERENCE_LINE_END_PHI = 3.125 rad, START_PHI = 0: the curvature integrates to the turn
     // between the first and the last segment heading.
+    // Trapezoids between the (s, κ) points: the heading the vehicle's path integrates.
     let k = road.curvature_points();
-    let turn: f64 = k.iter().map(|p| p.1 * road.u_increment).sum();
+    let turn: f64 = k.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum();
     let first = road.heading[0];
     let last = road.heading[road.heading.len() - 1];
     assert!((turn - (last - first)).abs() < 1e-9, "{turn} vs {}", last - first);
