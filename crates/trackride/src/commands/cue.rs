@@ -12,7 +12,7 @@ use anyhow::{Context, Result};
 use motion::fidelity::{self, Fidelity};
 use motion::presets::DEFAULT_PLATFORM;
 use motion::requirements::RunSignals;
-use motion::{Cueing, LimitCounts, LimiterParams, Pose, WashoutFile, WashoutParams};
+use motion::{Cueing, LimitCounts, LimiterParams, Platform, Pose, WashoutFile, WashoutParams};
 use serde_json::json;
 
 use crate::commands::platform::select;
@@ -21,7 +21,6 @@ use crate::output::{check_output_path, write_atomic, write_json, AtomicFile};
 use crate::plot::{render_svg, thin, Chart, Series, LINE_POINTS};
 use crate::progress;
 use crate::table::Table;
-use motion::Platform;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

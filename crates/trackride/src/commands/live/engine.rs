@@ -732,7 +732,10 @@ mod tests {
             let t = p.time;
             let x = (t / 0.3).min(1.0);
             let gain = x * x * (3.0 - 2.0 * x);
-            assert_eq!(p.status & status::RAMP != 0, t < 0.3 - 1e-9, "t = {t}");
+            // (At t = 0.3 s itself the sum of thirty 0.01 s steps may fall either side.)
+            if (t - 0.3).abs() > 1e-9 {
+                assert_eq!(p.status & status::RAMP != 0, t < 0.3, "t = {t}");
+            }
             let want = gain * 0.005 * (t * 2.0).sin();
             assert!((p.pose[0] as f64 - want).abs() < 1e-7, "t = {t}: {} vs {want}", p.pose[0]);
         }
@@ -771,7 +774,8 @@ mod tests {
     /// At the end of the duration the platform eases to neutral with the parking effort.
     #[test]
     fn parking_after_the_duration_on_the_fake_clock() {
-        let (_, report, datagrams) = run_fake(wild(0.15, 6.0), no_cost, &config(0.8), None, None);
+        // A cue inside the ball workspace: no pull-in, so every step keeps to the hard limits.
+        let (_, report, datagrams) = run_fake(wild(0.05, 6.0), no_cost, &config(0.8), None, None);
         let packets = decoded(&datagrams);
         check_safe(&packets);
         check_parked(&packets);
