@@ -249,7 +249,7 @@ pub fn run_loop_with<S: MotionSource, P: Platform, C: Clock, K: PacketSink, I: C
     }
 
     loop {
-        let tick = pacer.wait(&clock);
+        let tick = pacer.wait(clock);
         report.skipped_periods += tick.skipped;
         let sent = sink.send(encoder.packet(&packet));
         jitter.record(clock.now().saturating_duration_since(tick.deadline).as_secs_f64());
