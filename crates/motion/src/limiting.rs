@@ -656,10 +656,10 @@ mod braking_path_tests {
     }
 }
 
-/// The live loop's last guard before the wire (`trackride live`): a per-axis limiter on the
-/// stopping distance of a discrete double integrator, sharing [`braking_speed`] with
-/// [`MotionLimiter`].
 pub mod guard {
+    //! The live loop's last guard before the wire (`trackride live`), sharing the stopping-speed
+    //! law `braking_speed` with [`super::MotionLimiter`].
+    //!
     //! The last guard before the wire: whatever the cueing asks for, the commanded pose stays inside the
     //! platform's per-axis excursion limits, and its velocity and acceleration stay within the preset's.
     //!

@@ -57,7 +57,9 @@ fn run(format: &str, extra: &[&str]) -> Vec<Vec<u8>> {
         }
         assert!(start.elapsed() < Duration::from_secs(60), "live did not finish");
     }
-    assert!(exited.unwrap().success());
+    assert!(exited.is_some_and(|s| s.success()));
+    // Reaped already by try_wait; wait() returns that status at once.
+    assert!(child.wait().unwrap().success());
     out
 }
 
