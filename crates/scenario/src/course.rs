@@ -1,19 +1,42 @@
-//! The `[terrain]` table as a `terrain::Profile`: the base course (flat, ISO 8608 random road or a
-//! CSV file) with the obstacles added onto it.
+//! The `[terrain]` table as a `terrain::Profile`: the base course (flat, ISO 8608 random road, a
+//! CSV file or an OpenCRG road) with the obstacles added onto it.
 
+use terrain::crg::CrgRoad;
 use terrain::{Base, Feature, OnTracks, Placement, Profile, ProfileBuilder, RandomProfile, Roughness};
 
 use crate::schema::{
-    iso_class, rms_definition, Loaded, ObstacleSpec, COURSE_MARGIN, DEFAULT_DITCH_WALL_SLOPE, DEFAULT_SPACING,
+    at_line, iso_class, rms_definition, Loaded, ObstacleSpec, COURSE_MARGIN, DEFAULT_DITCH_WALL_SLOPE,
+    DEFAULT_SPACING,
 };
 use crate::{Error, Result};
 
 /// ISO 8608 waviness when `waviness` is not given.
 const DEFAULT_WAVINESS: f64 = 2.0;
 
+/// The ground a scenario's vehicle drives over, and the path it follows on it.
+#[derive(Debug, Clone)]
+pub struct Course {
+    pub profile: Profile,
+    /// (s, 1/m) points of the path's curvature when the terrain gives one (an OpenCRG road's
+    /// reference line); `None` leaves the scenario's `[motion] curvature`.
+    pub curvature: Option<Vec<(f64, f64)>>,
+}
+
 /// Builds the course for a vehicle of track gauge `gauge` (m). Terrain errors become usage errors
-/// naming the scenario key (or the CSV file and line).
+/// naming the scenario key (or the terrain file and line).
 pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
+    Ok(course(loaded, gauge)?.profile)
+}
+
+/// [`build`] with the path's curvature of a terrain that has one.
+pub fn course(loaded: &Loaded, gauge: f64) -> Result<Course> {
+    let road = crg_road(loaded)?;
+    let profile = profile(loaded, gauge, road.as_ref())?;
+    let curvature = road.map(|(road, _)| road.curvature_points());
+    Ok(Course { profile, curvature })
+}
+
+fn profile(loaded: &Loaded, gauge: f64, road: Option<&(CrgRoad, String)>) -> Result<Profile> {
     let sc = &loaded.scenario;
     let t = &sc.terrain;
     let name = &loaded.name;
@@ -41,17 +64,21 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
             (Base::Random(road), t.length.unwrap_or(needed), t.spacing.unwrap_or(DEFAULT_SPACING))
         }
         _ => {
-            let relative = t.path.as_deref().unwrap_or(std::path::Path::new(""));
-            let path = loaded.base_dir.join(relative);
-            let shown = path.display().to_string();
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| Error::invalid(format!("{name}: [terrain] path: cannot read '{shown}': {e}")))?;
-            let course = terrain::import::parse_csv(&text, gauge).map_err(|e| match e {
-                terrain::TerrainError::Csv { line, reason } => {
-                    Error::invalid(format!("{shown}:{line}: {reason}"))
+            let course = match road {
+                Some((road, shown)) => crg_track_lines(road, shown, gauge, t.track_offset.unwrap_or(0.0))?,
+                None => {
+                    let relative = t.path.as_deref().unwrap_or(std::path::Path::new(""));
+                    let path = loaded.base_dir.join(relative);
+                    let shown = path.display().to_string();
+                    let text = std::fs::read_to_string(&path).map_err(|e| {
+                        Error::invalid(format!("{name}: [terrain] path: cannot read '{shown}': {e}"))
+                    })?;
+                    terrain::import::parse_csv(&text, gauge).map_err(|e| match e {
+                        terrain::TerrainError::Csv { line, reason } => at_line(&shown, Some(line), &reason),
+                        other => Error::invalid(format!("{shown}: {other}")),
+                    })?
                 }
-                other => Error::invalid(format!("{shown}: {other}")),
-            })?;
+            };
             if t.obstacles.is_empty() {
                 return Ok(course);
             }
@@ -65,6 +92,34 @@ pub fn build(loaded: &Loaded, gauge: f64) -> Result<Profile> {
         builder = builder.feature(feature(o), placement(o));
     }
     builder.build().map_err(|e| Error::invalid(format!("{name}: {}", describe(&e))))
+}
+
+/// The OpenCRG road of a `type = 'crg'` terrain, with the file name as messages show it; `None`
+/// for the other types.
+fn crg_road(loaded: &Loaded) -> Result<Option<(CrgRoad, String)>> {
+    let t = &loaded.scenario.terrain;
+    if t.kind != "crg" {
+        return Ok(None);
+    }
+    let path = loaded.base_dir.join(t.path.as_deref().unwrap_or(std::path::Path::new("")));
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(&path).map_err(|e| {
+        Error::invalid(format!("{}: [terrain] path: cannot read '{shown}': {e}", loaded.name))
+    })?;
+    Ok(Some((parse_crg(&bytes, &shown)?, shown)))
+}
+
+/// An OpenCRG file's bytes as a road; errors name the file `shown` and its line.
+pub fn parse_crg(bytes: &[u8], shown: &str) -> Result<CrgRoad> {
+    terrain::crg::parse(bytes).map_err(|e| at_line(shown, Some(e.line), &e.reason))
+}
+
+/// The two track lines of a CRG road as a profile; errors name the file `shown` and its line.
+pub fn crg_track_lines(road: &CrgRoad, shown: &str, gauge: f64, offset: f64) -> Result<Profile> {
+    road.track_lines(gauge, offset).map_err(|e| match e {
+        terrain::TerrainError::Csv { line, reason } => at_line(shown, Some(line), &reason),
+        other => Error::invalid(format!("{shown}: {other}")),
+    })
 }
 
 /// The terrain crate's error with its field spelled as the scenario key.

@@ -24,15 +24,20 @@ pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
     let name = &loaded.name;
     let sc = &loaded.scenario;
     let params = vehicle_params(loaded)?;
-    let ground = crate::course::build(loaded, params.track.gauge)?;
+    let course = crate::course::course(loaded, params.track.gauge)?;
     let settings = StepSettings {
         shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
         ..StepSettings::new(sc.dt)
     };
+    let mut drive = manoeuvre(sc);
+    // On an OpenCRG road the vehicle follows the road's reference line.
+    if let Some(curvature) = course.curvature {
+        drive.curvature = curvature;
+    }
     let sim = Simulation::with_settings(
         params.clone(),
-        ground,
-        manoeuvre(sc),
+        course.profile,
+        drive,
         events(sc, params.hull.com),
         settings,
     )

@@ -116,7 +116,7 @@ impl VehicleSpec {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TerrainSpec {
-    /// `flat` | `iso8608` | `file`.
+    /// `flat` | `iso8608` | `file` | `crg`.
     #[serde(rename = "type", default = "default_terrain_type")]
     pub kind: String,
     /// iso8608: ISO 8608 roughness class `A` .. `H`.
@@ -141,9 +141,14 @@ pub struct TerrainSpec {
     /// flat/iso8608: m, sample spacing (default 0.05).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spacing: Option<f64>,
-    /// file: CSV with header `s,z` or `s,z_left,z_right`, relative to the scenario file.
+    /// file: CSV with header `s,z` or `s,z_left,z_right`; crg: an ASAM OpenCRG road; relative to
+    /// the scenario file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathBuf>,
+    /// crg: m, lateral offset of the vehicle path from the CRG reference line, positive to the left
+    /// (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track_offset: Option<f64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<ObstacleSpec>,
 }
@@ -165,6 +170,7 @@ impl Default for TerrainSpec {
             length: None,
             spacing: None,
             path: None,
+            track_offset: None,
             obstacles: Vec::new(),
         }
     }
@@ -395,6 +401,7 @@ impl Scenario {
         self.validate_timing()?;
         self.validate_vehicle()?;
         self.validate_terrain()?;
+        self.validate_crg()?;
         self.validate_motion()?;
         self.validate_course()?;
         for (i, event) in self.events.iter().enumerate() {
@@ -539,10 +546,11 @@ impl Scenario {
             match kind {
                 "flat" => &["length", "spacing"],
                 "iso8608" => &["class", "gd0", "waviness", "rms", "rms_definition", "length", "spacing"],
+                "crg" => &["path", "track_offset"],
                 _ => &["path"],
             }
         };
-        let given: [(&str, bool); 8] = [
+        let given: [(&str, bool); 9] = [
             ("class", t.class.is_some()),
             ("gd0", t.gd0.is_some()),
             ("waviness", t.waviness.is_some()),
@@ -551,11 +559,14 @@ impl Scenario {
             ("length", t.length.is_some()),
             ("spacing", t.spacing.is_some()),
             ("path", t.path.is_some()),
+            ("track_offset", t.track_offset.is_some()),
         ];
         match t.kind.as_str() {
-            "flat" | "iso8608" | "file" => {}
+            "flat" | "iso8608" | "file" | "crg" => {}
             other => {
-                return Err(format!("[terrain] type: expected one of flat, iso8608, file, got '{other}'"))
+                return Err(format!(
+                    "[terrain] type: expected one of flat, iso8608, file, crg, got '{other}'"
+                ))
             }
         }
         let allowed = keys_of(&t.kind);
@@ -593,11 +604,26 @@ impl Scenario {
             }
             rms_definition(t.rms_definition.as_deref())?;
         }
-        if t.kind == "file" && t.path.is_none() {
-            return Err("[terrain]: type = 'file' needs path".to_string());
+        if (t.kind == "file" || t.kind == "crg") && t.path.is_none() {
+            return Err(format!("[terrain]: type = '{}' needs path", t.kind));
         }
         for (i, o) in t.obstacles.iter().enumerate() {
             validate_obstacle(i, o)?;
+        }
+        Ok(())
+    }
+
+    /// The keys an OpenCRG road adds or takes over, each error at its own line.
+    fn validate_crg(&self) -> std::result::Result<(), Invalid> {
+        let t = &self.terrain;
+        if let Some(offset) = t.track_offset {
+            finite("[terrain] track_offset", offset).map_err(|m| Invalid::at("terrain.track_offset", m))?;
+        }
+        if t.kind == "crg" && self.motion.curvature.is_some() {
+            return Err(Invalid::at(
+                "motion.curvature",
+                "[motion] curvature: the CRG road's reference line gives the path's curvature".to_string(),
+            ));
         }
         Ok(())
     }
@@ -663,7 +689,7 @@ impl Scenario {
     /// error names the key that makes it too long (`[terrain] length`, an obstacle's `at`, or
     /// `duration` when the length is the distance covered) or too fine (`[terrain] spacing`), so
     /// `--check` refuses it instead of building a course of terabytes. Call after the terrain and
-    /// motion checks. A `file` course is bounded when it is read.
+    /// motion checks. A `file` or `crg` course is bounded by the file it is read from.
     fn validate_course(&self) -> std::result::Result<(), Invalid> {
         let t = &self.terrain;
         let longest = terrain::MAX_LENGTH;
@@ -679,7 +705,7 @@ impl Scenario {
             )
             .into());
         }
-        if t.kind == "file" {
+        if t.kind == "file" || t.kind == "crg" {
             return Ok(());
         }
         let covered = self.distance_bound() + COURSE_MARGIN;

@@ -26,6 +26,13 @@ fn examples() -> &'static [(String, Vec<u8>)] {
             .map(|e| e.path())
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
             .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+            // The tests copy an example elsewhere: its files (`path = "../..."`, relative to
+            // examples/) are named from the repository's root instead.
+            .map(|(name, bytes)| {
+                let root = format!("path = \"{}/", robust::repo_root().display());
+                let text = String::from_utf8(bytes).expect("examples are UTF-8");
+                (name, text.replace("path = \"../", &root).into_bytes())
+            })
             .collect();
         found.sort();
         assert!(found.len() >= 5, "the examples are there");

@@ -48,9 +48,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => Loaded::from_file(path)?,
         None => Loaded::builtin()?,
     };
-    if let Some(name) = &args.platform {
-        crate::commands::platform::platform_preset(name)?;
-    }
+    let preset = args.platform.as_deref().map(crate::commands::platform::platform_preset).transpose()?;
     let format = match args.format.as_str() {
         "csv" => Format::Csv,
         "parquet" => Format::Parquet,
@@ -75,8 +73,8 @@ pub fn run(args: Args) -> Result<()> {
     let started = Instant::now();
     let mut frames = crate::view::Frames::new(session.columns(), timing.output_rate)?;
     let summary = simulate(&mut session, &args.out, format, args.quiet, Some(&mut frames))?;
-    let cued = match &args.platform {
-        Some(name) => Some(crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?),
+    let cued = match &preset {
+        Some(preset) => Some(crate::commands::cue::cue_run_dir(&args.out, preset, None, args.quiet)?),
         None => None,
     };
     crate::view::write_run_view(&args.out, &loaded, &frames, cued.as_ref())?;
