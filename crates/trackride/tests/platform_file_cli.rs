@@ -161,3 +161,25 @@ fn bad_platform_files_name_file_line_and_key() {
         &[&format!("rig.toml:{}:", line_of("neutral_height")), "neutral_height"],
     );
 }
+
+#[test]
+fn a_run_cued_on_a_platform_file_replays_with_that_hexapod() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = write(dir.path(), "s.toml", "duration = 1.0\n[vehicle]\npreset = \"mbt\"\n");
+    let run_dir = dir.path().join("run");
+    let run_dir = run_dir.to_str().unwrap();
+    assert_success(&trackride(&["run", &scenario, "--out", run_dir, "--quiet"]));
+    let file = write(dir.path(), "own.toml", OWN);
+    assert_success(&trackride(&["cue", run_dir, "--platform-file", &file, "--quiet"]));
+    let cueing: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(Path::new(run_dir).join("cueing.json")).unwrap())
+            .unwrap();
+    assert_eq!(cueing["platform"], "bench rig");
+    assert_eq!(cueing["geometry"]["base_joints"][0], serde_json::json!([-0.70, 0.25, 0.02]));
+    assert_eq!(cueing["geometry"]["neutral_height"], 0.85);
+    // `view` draws the file's hexapod from cueing.json (the name is no preset).
+    let out = trackride(&["view", run_dir, "--quiet"]);
+    assert_success(&out);
+    let html = std::fs::read_to_string(Path::new(run_dir).join("view.html")).unwrap();
+    assert!(html.contains("bench rig"));
+}
