@@ -19,10 +19,11 @@ use crate::{Error, Result};
 /// refuses (a parameter, a step, a terrain file line) is a usage error naming the key.
 pub fn build(loaded: &Loaded) -> Result<Box<dyn Ride>> {
     let params = vehicle_params(loaded)?;
-    let course = crate::course::build(loaded, params.track.gauge)?;
-    let sim = simulation_on(loaded, &params, course.clone())?;
+    let course = crate::course::course(loaded, params.track.gauge)?;
+    let profile = course.profile.clone();
+    let sim = simulation_on(loaded, &params, course)?;
     let aim = aim(&loaded.scenario, params.hull.com);
-    Ok(Box::new(VehicleRide::new(sim, params, course).with_aim(aim)))
+    Ok(Box::new(VehicleRide::new(sim, params, profile).with_aim(aim)))
 }
 
 /// rad, turret azimuth and gun elevation a trigger fires at (the live mode's control packet, the
@@ -41,22 +42,31 @@ pub fn aim(sc: &Scenario, com: [f64; 3]) -> (f64, f64) {
 /// (the live mode drives the same model).
 pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
     let params = vehicle_params(loaded)?;
-    let ground = crate::course::build(loaded, params.track.gauge)?;
-    Ok((simulation_on(loaded, &params, ground)?, params))
+    let course = crate::course::course(loaded, params.track.gauge)?;
+    Ok((simulation_on(loaded, &params, course)?, params))
 }
 
-/// The simulation of `params` on `ground` as the scenario drives it.
-fn simulation_on(loaded: &Loaded, params: &VehicleParams, ground: terrain::Profile) -> Result<Simulation> {
+/// The simulation of `params` on `course` as the scenario drives it.
+fn simulation_on(
+    loaded: &Loaded,
+    params: &VehicleParams,
+    course: crate::course::Course,
+) -> Result<Simulation> {
     let name = &loaded.name;
     let sc = &loaded.scenario;
     let settings = StepSettings {
         shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
         ..StepSettings::new(sc.dt)
     };
+    let mut drive = manoeuvre(sc);
+    // On an OpenCRG road the vehicle follows the road's reference line.
+    if let Some(curvature) = course.curvature {
+        drive.curvature = curvature;
+    }
     let sim = Simulation::with_settings(
         params.clone(),
-        ground,
-        manoeuvre(sc),
+        course.profile,
+        drive,
         events(sc, params.hull.com),
         settings,
     )

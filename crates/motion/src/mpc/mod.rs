@@ -338,7 +338,7 @@ impl MpcCueing {
         let mut mpc = Self {
             limiter: MotionLimiter::new(limiter, platform.hexapod, platform.limits, dt),
             hexapod: platform.hexapod,
-            platform: *platform,
+            platform: platform.clone(),
             params,
             dt,
             prediction,

@@ -14,11 +14,11 @@ use anyhow::{Context, Result};
 use motion::fidelity::{self, Fidelity};
 use motion::presets::DEFAULT_PLATFORM;
 use motion::requirements::RunSignals;
-use motion::{LimitCounts, Pose, WashoutFile, WashoutParams};
+use motion::{LimitCounts, Platform, Pose, WashoutFile, WashoutParams};
 use serde_json::json;
 
 use crate::commands::cueing_choice::{make_cueing, CueingKind};
-use crate::commands::platform::platform_preset;
+use crate::commands::platform::select;
 use crate::error::usage;
 use crate::output::{check_output_path, write_atomic, write_json, AtomicFile};
 use crate::plot::{render_svg, thin, Chart, Series, LINE_POINTS};
@@ -33,6 +33,9 @@ pub struct Args {
     /// Platform preset (see `trackride platform list`).
     #[arg(long, default_value = DEFAULT_PLATFORM)]
     pub platform: String,
+    /// Platform file (TOML, docs/motion.md) instead of a preset.
+    #[arg(long, conflicts_with = "platform")]
+    pub platform_file: Option<PathBuf>,
     /// Washout parameters (TOML; keys in docs/motion.md). Defaults when omitted.
     #[arg(long)]
     pub washout: Option<PathBuf>,
@@ -76,6 +79,9 @@ pub struct CueSummary {
     pub poses: Vec<Pose>,
     #[serde(skip)]
     pub legs: Vec<[f64; 6]>,
+    /// The kinematics cued on (a preset's or a platform file's).
+    #[serde(skip)]
+    pub hexapod: motion::Hexapod,
 }
 
 /// Seat signals of `RUN_DIR/timeseries.csv`: times (s) and the signals.
@@ -107,22 +113,21 @@ pub fn load_washout(path: Option<&Path>) -> Result<WashoutParams> {
     file.to_params().map_err(|e| usage(format!("{name}: {e}")))
 }
 
-/// Cues `dir/timeseries.csv` on the preset `platform` and writes platform.csv, cueing.json and
+/// Cues `dir/timeseries.csv` on `preset` and writes platform.csv, cueing.json and
 /// cueing.svg into `dir`. `trackride run --platform` calls this after writing the timeseries.
-pub fn cue_run_dir(dir: &Path, platform: &str, washout: Option<&Path>, quiet: bool) -> Result<CueSummary> {
-    cue_run_dir_with(dir, platform, washout, CueingKind::Classical, quiet)
+pub fn cue_run_dir(dir: &Path, preset: &Platform, washout: Option<&Path>, quiet: bool) -> Result<CueSummary> {
+    cue_run_dir_with(dir, preset, washout, CueingKind::Classical, quiet)
 }
 
 /// [`cue_run_dir`] with the cueing algorithm chosen.
 #[allow(clippy::needless_range_loop)] // i walks the samples of several parallel columns
 pub fn cue_run_dir_with(
     dir: &Path,
-    platform: &str,
+    preset: &Platform,
     washout: Option<&Path>,
     kind: CueingKind,
     quiet: bool,
 ) -> Result<CueSummary> {
-    let preset = platform_preset(platform)?;
     let washout_params = load_washout(washout)?;
     let outputs = [dir.join("platform.csv"), dir.join("cueing.json"), dir.join("cueing.svg")];
     let (t, signals) = read_seat_signals(dir)?;
@@ -130,7 +135,7 @@ pub fn cue_run_dir_with(
         check_output_path(path, "RUN_DIR")?;
     }
     let dt = signals.dt;
-    let mut cueing = make_cueing(kind, &preset, washout_params, dt)?;
+    let mut cueing = make_cueing(kind, preset, washout_params, dt)?;
     let n = t.len();
     let bar = progress::bar(n as u64, quiet, "cueing");
     let mut poses: Vec<Pose> = Vec::with_capacity(n);
@@ -199,6 +204,7 @@ pub fn cue_run_dir_with(
         plot_svg: outputs[2].clone(),
         poses: Vec::new(),
         legs: Vec::new(),
+        hexapod: preset.hexapod,
     };
     let svg = plot(&t, &poses, &legs, &signals, washout_params.gravity, dt)?;
     let report = json!({
@@ -208,6 +214,7 @@ pub fn cue_run_dir_with(
         "dt": dt,
         "washout": washout_params,
         "limits": preset.limits,
+        "geometry": preset.hexapod.params(),
         "limited_samples": counts,
         "tilt_limited_samples": summary.tilt_limited_samples,
         "coefficient_of_adequacy": finite_or_null(summary.coefficient_of_adequacy),
@@ -292,14 +299,15 @@ pub fn run(args: Args) -> Result<()> {
     if args.tune {
         return super::tune::run(&args);
     }
+    let preset = select(&args.platform, args.platform_file.as_deref())?;
     for dir in &args.run_dirs {
-        cue_one(&args, dir)?;
+        cue_one(&args, &preset, dir)?;
     }
     Ok(())
 }
 
-fn cue_one(args: &Args, dir: &Path) -> Result<()> {
-    let summary = cue_run_dir_with(dir, &args.platform, args.washout.as_deref(), args.cueing, args.quiet)?;
+fn cue_one(args: &Args, preset: &Platform, dir: &Path) -> Result<()> {
+    let summary = cue_run_dir_with(dir, preset, args.washout.as_deref(), args.cueing, args.quiet)?;
     if !args.quiet {
         let c = summary.limit_counts;
         println!(

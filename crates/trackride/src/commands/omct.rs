@@ -6,11 +6,12 @@ use std::path::PathBuf;
 use anyhow::Result;
 use motion::omct::{self, OmctOptions, TestResult};
 use motion::presets::DEFAULT_PLATFORM;
+use motion::Platform;
 use serde_json::json;
 
 use crate::commands::cue::load_washout;
 use crate::commands::cueing_choice::{make_cueing, CueingKind};
-use crate::commands::platform::platform_preset;
+use crate::commands::platform::select;
 use crate::output::{check_output_path, print_json, write_atomic};
 use crate::plot::{render_svg, Chart, Series};
 
@@ -19,6 +20,9 @@ pub struct Args {
     /// Platform preset (see `trackride platform list`).
     #[arg(long, default_value = DEFAULT_PLATFORM)]
     pub platform: String,
+    /// Platform file (TOML, docs/motion.md) instead of a preset.
+    #[arg(long, conflicts_with = "platform")]
+    pub platform_file: Option<PathBuf>,
     /// Cueing algorithm under test.
     #[arg(long, value_enum, default_value_t = CueingKind::Classical)]
     pub cueing: CueingKind,
@@ -55,16 +59,15 @@ pub fn tests_json(results: &[TestResult]) -> serde_json::Value {
     json!({ "tests": tests })
 }
 
-/// Runs the OMCT for `kind` on the preset.
+/// Runs the OMCT for `kind` on `preset`.
 pub fn run_omct(
-    platform: &str,
+    preset: &Platform,
     kind: CueingKind,
     washout: Option<&std::path::Path>,
 ) -> Result<Vec<TestResult>> {
-    let preset = platform_preset(platform)?;
     let washout = load_washout(washout)?;
     let options = OmctOptions { gravity: washout.gravity, ..OmctOptions::default() };
-    let mut make = |dt: f64| make_cueing(kind, &preset, washout, dt).map_err(|e| e.to_string());
+    let mut make = |dt: f64| make_cueing(kind, preset, washout, dt).map_err(|e| e.to_string());
     Ok(omct::run(&mut make, &options)?)
 }
 
@@ -107,7 +110,8 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(path) = &args.plot {
         check_output_path(path, "--plot")?;
     }
-    let results = run_omct(&args.platform, args.cueing, args.washout.as_deref())?;
+    let preset = select(&args.platform, args.platform_file.as_deref())?;
+    let results = run_omct(&preset, args.cueing, args.washout.as_deref())?;
     let svg = match &args.plot {
         Some(_) => {
             let label = match args.cueing {

@@ -9,7 +9,7 @@ use motion::{Cueing, LimiterParams, MotionCueing, WashoutParams};
 
 use crate::commands::cue::{load_washout, read_seat_signals, Args};
 use crate::commands::cueing_choice::CueingKind;
-use crate::commands::platform::platform_preset;
+use crate::commands::platform::select;
 use crate::error::usage;
 use crate::output::{check_output_path, write_atomic};
 
@@ -68,7 +68,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let out = args.out.as_ref().expect("clap requires --out with --tune");
     check_output_path(out, "--out")?;
-    let preset = platform_preset(&args.platform)?;
+    let preset = select(&args.platform, args.platform_file.as_deref())?;
     let start = load_washout(args.washout.as_deref())?;
     if args.iterations == 0 {
         return Err(usage("--iterations: must be at least 1"));

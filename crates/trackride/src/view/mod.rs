@@ -13,6 +13,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use motion::presets::Platform;
+use motion::Hexapod;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use vehicle::VehicleParams;
@@ -408,9 +409,13 @@ pub struct PlatformFrames {
 
 impl PlatformFrames {
     pub fn new(preset: &Platform, stride: usize) -> Self {
-        let h = &preset.hexapod;
+        Self::of_hexapod(&preset.name, &preset.hexapod, stride)
+    }
+
+    /// The frames of platform `name` with the kinematics `h`.
+    pub fn of_hexapod(name: &str, h: &Hexapod, stride: usize) -> Self {
         Self {
-            name: preset.name.to_string(),
+            name: name.to_string(),
             base_joints: *h.base_joints(),
             platform_joints: *h.platform_joints(),
             neutral_height: h.params().neutral_height,
@@ -597,14 +602,26 @@ fn platform_from_dir(dir: &Path, stride: usize) -> Result<Option<PlatformFrames>
                 cueing_path.display()
             ))
         })?;
-    let preset_name = cueing["platform"].as_str().unwrap_or_default();
-    let preset = crate::commands::platform::platform_preset(preset_name)
-        .with_context(|| format!("{}: platform", cueing_path.display()))?;
+    let platform_name = cueing["platform"].as_str().unwrap_or_default();
+    // The joints the run was cued on; a cueing.json without them names a preset.
+    let hexapod = match cueing.get("geometry") {
+        Some(geometry) => serde_json::from_value(geometry.clone())
+            .ok()
+            .and_then(|g| Hexapod::from_joints(g).ok())
+            .ok_or_else(|| {
+                usage(format!("{}: geometry: not a valid platform geometry", cueing_path.display()))
+            })?,
+        None => {
+            crate::commands::platform::platform_preset(platform_name)
+                .with_context(|| format!("{}: platform", cueing_path.display()))?
+                .hexapod
+        }
+    };
     let table = Table::read(&csv_path)?;
     let name = csv_path.display().to_string();
     let names = ["surge", "sway", "heave", "roll", "pitch", "yaw", "l1", "l2", "l3", "l4", "l5", "l6"];
     let columns: Vec<&[f64]> = names.iter().map(|c| table.column(&name, c)).collect::<Result<_>>()?;
-    let mut frames = PlatformFrames::new(&preset, stride);
+    let mut frames = PlatformFrames::of_hexapod(platform_name, &hexapod, stride);
     for i in 0..table.rows() {
         let v: [f64; 12] = std::array::from_fn(|k| columns[k][i]);
         frames.push(&v[..6].try_into().expect("six"), &v[6..].try_into().expect("six"));
@@ -638,8 +655,7 @@ pub fn write_run_view(
     let meta_value = write_meta(dir, &meta)?;
     let platform = match cued {
         Some(c) => {
-            let preset = crate::commands::platform::platform_preset(&c.platform)?;
-            let mut p = PlatformFrames::new(&preset, frames.stride());
+            let mut p = PlatformFrames::of_hexapod(&c.platform, &c.hexapod, frames.stride());
             for (pose, legs) in c.poses.iter().zip(&c.legs) {
                 p.push(&pose.to_array(), legs);
             }

@@ -48,9 +48,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => Loaded::from_file(path)?,
         None => Loaded::builtin()?,
     };
-    if let Some(name) = &args.platform {
-        crate::commands::platform::platform_preset(name)?;
-    }
+    let preset = args.platform.as_deref().map(crate::commands::platform::platform_preset).transpose()?;
     let format = match args.format.as_str() {
         "csv" => Format::Csv,
         "parquet" => Format::Parquet,
@@ -74,12 +72,12 @@ pub fn run(args: Args) -> Result<()> {
     prepare_out_dir(&args.out)?;
     let started = Instant::now();
     let mut frames = crate::view::Frames::new(session.columns(), timing.output_rate)?;
-    let summary = match &args.platform {
+    let summary = match &preset {
         None => simulate(&mut session, &args.out, format, args.quiet, View::Draw(&mut frames))?,
-        Some(name) => {
+        Some(preset) => {
             // the view shows the platform's cued motion, which needs the finished timeseries
             let summary = simulate(&mut session, &args.out, format, args.quiet, View::Record(&mut frames))?;
-            let cued = crate::commands::cue::cue_run_dir(&args.out, name, None, args.quiet)?;
+            let cued = crate::commands::cue::cue_run_dir(&args.out, preset, None, args.quiet)?;
             crate::view::write_run_view(&args.out, &loaded, session.ride().built(), &frames, Some(&cued))?;
             summary
         }
