@@ -17,6 +17,6 @@ pub mod summary;
 pub mod sweep;
 
 pub use error::{Error, Result};
-pub use model::Ride;
+pub use model::{Ride, StepFailure};
 pub use schema::{Loaded, Scenario, Timing};
 pub use session::{ColumnRecorder, SampleSink, Session};

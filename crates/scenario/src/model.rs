@@ -172,13 +172,30 @@ fn describe_build_error(name: &str, err: &VehicleError) -> String {
     }
 }
 
+/// Why a step of a [`Ride`] failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepFailure {
+    /// What went wrong.
+    pub message: String,
+    /// Whether the message already says what to change (the model's own step-size advice, an
+    /// overturn's cause); otherwise the session suggests a smaller step.
+    pub advised: bool,
+}
+
+impl StepFailure {
+    /// A failure whose message gives no advice.
+    pub fn unadvised(message: impl Into<String>) -> Self {
+        Self { message: message.into(), advised: false }
+    }
+}
+
 /// A simulation as a [`crate::Session`] steps it; [`VehicleRide`] drives the vehicle crate (tests
 /// drive synthetic ones).
 pub trait Ride: Send {
     /// Wheel labels in row order (`L1` .. `Rn`, see [`columns::wheel_label`]).
     fn wheel_labels(&self) -> Vec<String>;
-    /// Advances one step; the error text says what went wrong (the caller adds the time).
-    fn step(&mut self) -> std::result::Result<(), String>;
+    /// Advances one step; the error says what went wrong (the caller adds the time).
+    fn step(&mut self) -> std::result::Result<(), StepFailure>;
     /// Whether the vehicle is overturning (tilted past its static stability angle), as a failed
     /// step reports it.
     fn overturned(&self) -> bool {
@@ -255,8 +272,16 @@ impl Ride for VehicleRide {
         self.labels.clone()
     }
 
-    fn step(&mut self) -> std::result::Result<(), String> {
-        self.sim.step().map_err(|e| e.to_string())
+    fn step(&mut self) -> std::result::Result<(), StepFailure> {
+        self.sim.step().map_err(|e| StepFailure {
+            advised: matches!(
+                e,
+                VehicleError::Diverged { .. }
+                    | VehicleError::Overturned { .. }
+                    | VehicleError::InvalidStep { .. }
+            ),
+            message: e.to_string(),
+        })
     }
 
     fn overturned(&self) -> bool {

@@ -109,14 +109,11 @@ impl Session {
         let step = self.steps_done + 1;
         self.ride.step().map_err(|e| {
             // the model's own advice (a step size, an overturn's cause) stands; otherwise the step
-            let advice = if e.contains("dt") || self.ride.overturned() {
-                String::new()
-            } else {
-                format!("; try a smaller dt (now {dt} s)")
-            };
+            let advice = if e.advised { String::new() } else { format!("; try a smaller dt (now {dt} s)") };
             Error::failed(format!(
-                "simulation failed at t = {:.6} s (step {step}): {e}{advice}",
-                self.ride.time()
+                "simulation failed at t = {:.6} s (step {step}): {}{advice}",
+                self.ride.time(),
+                e.message
             ))
         })?;
         self.steps_done = step;

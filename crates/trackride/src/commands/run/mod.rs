@@ -231,7 +231,7 @@ impl SampleSink for KeptRows {
 mod tests {
     use super::*;
     use scenario::columns::{wheel_label, WHEEL_START};
-    use scenario::Ride;
+    use scenario::{Ride, StepFailure};
     use serde_json::json;
 
     /// A ride whose every channel is a known function of time, failing at a chosen step.
@@ -245,10 +245,10 @@ mod tests {
         fn wheel_labels(&self) -> Vec<String> {
             vec![wheel_label(true, 0), wheel_label(false, 0)]
         }
-        fn step(&mut self) -> std::result::Result<(), String> {
+        fn step(&mut self) -> std::result::Result<(), StepFailure> {
             self.step += 1;
             if Some(self.step) == self.fail_at {
-                return Err("hull energy ran away".into());
+                return Err(StepFailure::unadvised("hull energy ran away"));
             }
             Ok(())
         }
