@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import functools
 import os
-from typing import Any, Callable, Dict, Iterable, List, Mapping, NamedTuple, Optional, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
@@ -256,13 +256,31 @@ def run(scenario: Any = None, *, timeseries: bool = True) -> RunResult:
     return scenario.run(timeseries=timeseries)
 
 
-def sweep_runs(spec: Any) -> List[SweepRun]:
+def _shard_of(shard: Optional[Tuple[int, int]]) -> Optional[Tuple[int, int]]:
+    if shard is None:
+        return None
+    try:
+        i, n = (int(x) for x in shard)
+    except (TypeError, ValueError):
+        raise ScenarioError(f"shard: expected (I, N) with 1 <= I <= N, got {shard!r}") from None
+    if not (n >= 1 and 1 <= i <= n):
+        raise ScenarioError(f"shard: expected (I, N) with 1 <= I <= N, got ({i}, {n})")
+    return (i, n)
+
+
+def sweep_runs(spec: Any, *, shard: Optional[Tuple[int, int]] = None) -> List[SweepRun]:
     """The runs of a sweep spec (path, TOML text, dict or :class:`SweepSpec`), in run order, for
     shipping to workers yourself; gather their outcomes and pass them to :func:`sweep` as
-    ``outcomes``."""
+    ``outcomes``. ``shard=(I, N)`` keeps shard I of N (1-based), the runs ``trackride sweep
+    --shard I/N`` runs: those whose index modulo N is I - 1."""
     if not isinstance(spec, SweepSpec):
         spec = SweepSpec(spec)
-    return spec.runs()
+    shard = _shard_of(shard)
+    runs = spec.runs()
+    if shard is None:
+        return runs
+    i, n = shard
+    return [r for r in runs if r.index % n == i - 1]
 
 
 def sweep(
@@ -272,6 +290,7 @@ def sweep(
     map: Optional[Callable[[Callable[[SweepRun], SweepOutcome], List[SweepRun]], Iterable[SweepOutcome]]] = None,
     outcomes: Optional[Iterable[SweepOutcome]] = None,
     table: Optional[bool] = None,
+    shard: Optional[Tuple[int, int]] = None,
 ) -> Any:
     """Runs a sweep, as ``trackride sweep SPEC.toml`` does, and returns its results: one row per
     run in run order with ``run``, the varied keys, every metric of the run's summary.json
@@ -285,18 +304,22 @@ def sweep(
     ``outcomes`` skips running and assembles the table from outcomes already gathered (from
     :func:`sweep_runs`' runs).
 
+    ``shard=(I, N)`` runs shard I of N only (1-based), the rows ``trackride sweep --shard I/N``
+    writes; the shards' rows together are the whole sweep's.
+
     Returns a ``pyarrow.Table`` when pyarrow is installed (``table=False``: a list of row dicts;
     ``table=True`` requires pyarrow).
     """
     if not isinstance(spec, SweepSpec):
         spec = SweepSpec(spec)
+    shard = _shard_of(shard)
     plan = _plan(spec._key())
     if outcomes is not None:
         gathered = list(outcomes)
     elif map is not None:
-        gathered = list(map(run_sweep_run, spec.runs()))
+        gathered = list(map(run_sweep_run, sweep_runs(spec, shard=shard)))
     else:
-        gathered = plan.run_all(jobs)
+        gathered = plan.run_all(jobs, shard)
     columns = plan.table([tuple(o) for o in gathered])
     return _results(columns, table)
 

@@ -1,5 +1,5 @@
 import os
-from typing import Any, Callable, Dict, Iterable, List, Literal, Mapping, NamedTuple, Optional, Sequence, Union, overload
+from typing import Any, Callable, Dict, Iterable, List, Literal, Mapping, NamedTuple, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -61,7 +61,7 @@ class RunResult:
 
 def run(scenario: _ScenarioSource = None, *, timeseries: bool = True) -> RunResult: ...
 def run_sweep_run(sweep_run: SweepRun) -> SweepOutcome: ...
-def sweep_runs(spec: _SpecSource) -> List[SweepRun]: ...
+def sweep_runs(spec: _SpecSource, *, shard: Optional[Tuple[int, int]] = None) -> List[SweepRun]: ...
 @overload
 def sweep(
     spec: _SpecSource,
@@ -70,6 +70,7 @@ def sweep(
     map: Optional[Callable[[Callable[[SweepRun], SweepOutcome], List[SweepRun]], Iterable[SweepOutcome]]] = None,
     outcomes: Optional[Iterable[SweepOutcome]] = None,
     table: Literal[False],
+    shard: Optional[Tuple[int, int]] = None,
 ) -> List[Dict[str, Any]]: ...
 @overload
 def sweep(
@@ -79,6 +80,7 @@ def sweep(
     map: Optional[Callable[[Callable[[SweepRun], SweepOutcome], List[SweepRun]], Iterable[SweepOutcome]]] = None,
     outcomes: Optional[Iterable[SweepOutcome]] = None,
     table: Optional[bool] = None,
+    shard: Optional[Tuple[int, int]] = None,
 ) -> Any: ...
 def comfort(
     t: _Signal,

@@ -169,6 +169,25 @@ def test_the_rows_of_trackride_sweep(cli, tmp_path, local_table):
     assert cli_table.to_pylist() == local_table.to_pylist()
 
 
+def test_shards_together_are_the_whole_sweep_and_match_the_cli_shards(cli, tmp_path, local_table):
+    whole = local_table.to_pylist()
+    shards = [trackride.sweep(SPEC, shard=(i, 3), table=False) for i in (1, 2, 3)]
+    assert [row["run"] for row in shards[1]] == [1, 4, 7, 10]
+    assert sorted((row for rows in shards for row in rows), key=lambda r: r["run"]) == whole
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        assert trackride.sweep(SPEC, shard=(2, 3), map=pool.map, table=False) == shards[1]
+    assert [r.index for r in trackride.sweep_runs(SPEC, shard=(3, 3))] == [2, 5, 8, 11]
+    for bad in [(0, 3), (4, 3), (1, 0), "2/3"]:
+        with pytest.raises(trackride.ScenarioError, match="shard"):
+            trackride.sweep(SPEC, shard=bad)
+    if cli("sweep", "--help").returncode == 0:
+        spec = tmp_path / "spec.toml"
+        spec.write_text(SPEC)
+        out = cli("sweep", spec, "--out", tmp_path / "out", "--shard", "2/3", "--quiet")
+        assert out.returncode == 0, out.stderr
+        assert pq.read_table(tmp_path / "out" / "results-2-of-3.parquet").to_pylist() == shards[1]
+
+
 def test_a_bad_key_path_names_the_spec_line_and_key(cli, tmp_path):
     bad = SPEC.replace('"motion.speed_kmh" =', '"motion.speed_kph" =')
     with pytest.raises(trackride.ScenarioError) as err:

@@ -381,15 +381,30 @@ impl SweepPlan {
         outcome_to_py(py, &outcome)
     }
 
-    /// Runs every run on `jobs` threads (default: all cores), the GIL released; outcome tuples in
+    /// Runs every run, or shard `(i, n)`'s (1-based: the runs with index % n == i - 1, as
+    /// `--shard I/N`), on `jobs` threads (default: all cores), the GIL released; outcome tuples in
     /// run order.
-    #[pyo3(signature = (jobs=None))]
-    fn run_all<'py>(&self, py: Python<'py>, jobs: Option<usize>) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+    #[pyo3(signature = (jobs=None, shard=None))]
+    fn run_all<'py>(
+        &self,
+        py: Python<'py>,
+        jobs: Option<usize>,
+        shard: Option<(usize, usize)>,
+    ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
         if jobs == Some(0) {
             return Err(ScenarioError::new_err("jobs: must be at least 1"));
         }
+        let runs = match shard {
+            Some((i, n)) if n >= 1 && (1..=n).contains(&i) => sweep::shard(self.runs.clone(), i, n),
+            Some((i, n)) => {
+                return Err(ScenarioError::new_err(format!(
+                    "shard: expected (I, N) with 1 <= I <= N, got ({i}, {n})"
+                )))
+            }
+            None => self.runs.clone(),
+        };
         let outcomes =
-            py.detach(|| sweep::run_all_on(&self.runs, jobs, None, &|_| {})).map_err(RunError::new_err)?;
+            py.detach(|| sweep::run_all_on(&runs, jobs, None, &|_| {})).map_err(RunError::new_err)?;
         outcomes.iter().map(|o| outcome_to_py(py, o)).collect()
     }
 
