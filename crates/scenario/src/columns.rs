@@ -25,6 +25,8 @@ pub const HULL_ALPHA_COLUMNS: [&str; 3] = ["hull_alpha_x", "hull_alpha_y", "hull
 
 /// Index of `s` (path distance) in a row.
 pub const DISTANCE: usize = 1;
+/// Index of `speed` in a row.
+pub const SPEED: usize = 2;
 /// Index of `driver_ax` in a row; the six seat channels follow it.
 pub const SEAT_START: usize = 9;
 /// Names of the six seat channels, in row order.
@@ -80,6 +82,7 @@ mod tests {
         ];
         assert_eq!(&cols[..15], &fixed.map(String::from));
         assert_eq!(cols[SEAT_START], "driver_ax");
+        assert_eq!((cols[DISTANCE].as_str(), cols[SPEED].as_str()), ("s", "speed"));
         assert_eq!(
             &cols[WHEEL_START..],
             ["wL1_travel", "wL1_force", "wL1_contact", "wR1_travel", "wR1_force", "wR1_contact"]

@@ -1,19 +1,20 @@
-//! The real motion source and platform: the scenario's vehicle model (built with `trackride run`'s
-//! own scenario loader and builders) through the motion crate's washout cueing, onto one of its
-//! hexapod presets.
+//! The real motion source and platform: the scenario's vehicle model, stepped by the scenario's
+//! own [`Session`] (the loop `trackride run` and the FMU step), through the motion crate's washout
+//! cueing, onto one of its hexapod presets.
 //!
 //! The vehicle and the cueing both step at the scenario's `dt`; one output period is a whole
 //! number of those steps, and the packet carries the pose after the last of them.
 
 use anyhow::Result;
 use motion::{Cueing, LimiterParams, Pose, WashoutParams};
-use vehicle::{DriverInput, Simulation};
+use scenario::columns::SEAT_START;
+use scenario::Session;
+use vehicle::DriverInput;
 
 use super::control::Controls;
 use super::engine::{Drive, MotionSource, Platform};
 use super::safety::{AxisLimits, Limits};
 use crate::error::usage;
-use scenario::model;
 use scenario::Loaded;
 
 /// A motion-crate platform preset: its limits and kinematics.
@@ -55,12 +56,10 @@ impl Platform for PresetPlatform {
 
 /// The vehicle model and the cueing, stepped together.
 pub struct VehicleCue {
-    simulation: Simulation,
+    /// The scenario's ride; its trigger fires at the scenario's aim (`scenario::model::aim`).
+    session: Session,
     cueing: Cueing,
     steps_per_packet: u64,
-    /// rad, turret azimuth and gun elevation the trigger fires at: the scenario's first `fire`
-    /// event's, else straight ahead and level.
-    aim: (f64, f64),
     /// The vehicle has a gun; without one the trigger is ignored (said once at start-up, by
     /// `live::run`), so a press costs nothing.
     has_gun: bool,
@@ -84,13 +83,12 @@ impl VehicleCue {
             let sc = &mut loaded.scenario;
             sc.duration = sc.duration.max((d / sc.dt).ceil() * sc.dt);
         }
-        let sc = &loaded.scenario;
-        let (simulation, params) = model::simulation(&loaded)?;
-        let cueing = Cueing::new(&platform.preset, WashoutParams::default(), LimiterParams::default(), sc.dt)
+        let dt = loaded.scenario.dt;
+        let session = Session::new(loaded)?;
+        let cueing = Cueing::new(&platform.preset, WashoutParams::default(), LimiterParams::default(), dt)
             .map_err(|e| usage(format!("cueing: {e}")))?;
-        let aim = model::aim(sc, params.hull.com);
-        let has_gun = params.gun.is_some();
-        Ok(Self { simulation, cueing, steps_per_packet, aim, has_gun, trigger_held: false, shots: 0 })
+        let has_gun = session.ride().has_gun();
+        Ok(Self { session, cueing, steps_per_packet, has_gun, trigger_held: false, shots: 0 })
     }
 
     /// Whether the vehicle has a gun for the trigger to fire.
@@ -104,12 +102,13 @@ impl VehicleCue {
     fn apply(&mut self, controls: &Controls) -> Result<(), String> {
         let input =
             DriverInput { throttle: controls.throttle, brake: controls.brake, steering: controls.steering };
-        self.simulation.set_driver(input).map_err(|e| e.to_string())?;
+        let ride = self.session.ride_mut();
+        ride.set_driver(Some(input))?;
         let pressed = controls.fire && !self.trigger_held;
         self.trigger_held = controls.fire;
         if pressed && self.has_gun {
             // Ok(false): still reloading, the press is ignored
-            if self.simulation.fire(self.aim.0, self.aim.1).map_err(|e| e.to_string())? {
+            if ride.fire()? {
                 self.shots += 1;
             }
         }
@@ -124,17 +123,15 @@ impl MotionSource for VehicleCue {
         }
         let mut pose = [0.0; 6];
         for _ in 0..self.steps_per_packet {
-            self.simulation.step().map_err(|e| e.to_string())?;
-            let s = self.simulation.sample();
-            let command = self
-                .cueing
-                .step([s.driver_ax, s.driver_ay, s.driver_az], [s.driver_wx, s.driver_wy, s.driver_wz]);
+            self.session.step_once(true).map_err(|e| e.to_string())?;
+            let seat = &self.session.last_row()[SEAT_START..SEAT_START + 6];
+            let command = self.cueing.step([seat[0], seat[1], seat[2]], [seat[3], seat[4], seat[5]]);
             pose = command.pose.to_array();
         }
         if pose.iter().any(|v| !v.is_finite()) {
             return Err(format!("the cue is not finite: {pose:?}"));
         }
-        Ok((self.simulation.time(), pose))
+        Ok((self.session.ride().time(), pose))
     }
 
     fn trigger_shots(&self) -> Option<u64> {
@@ -152,6 +149,11 @@ mod tests {
         VehicleCue::new(&loaded, 10, &platform, None).unwrap()
     }
 
+    /// m/s, the vehicle's speed after the last packet.
+    fn speed(cue: &VehicleCue) -> f64 {
+        cue.session.last_row()[scenario::columns::SPEED]
+    }
+
     fn drive(cue: &mut VehicleCue, drive: &Drive, packets: usize) {
         for _ in 0..packets {
             cue.advance(drive).unwrap();
@@ -164,13 +166,13 @@ mod tests {
     fn the_controls_drive_the_vehicle() {
         let mut cue = built_in_cue();
         drive(&mut cue, &Drive::Scenario, 100);
-        let cruising = cue.simulation.sample().speed;
+        let cruising = speed(&cue);
         assert!((cruising - 30.0 / 3.6).abs() < 0.3, "cruising at {cruising} m/s");
         drive(&mut cue, &Drive::Driver(Controls::BRAKE_TO_STOP), 400);
-        assert!(cue.simulation.sample().speed.abs() < 0.05, "still at {} m/s", cue.simulation.sample().speed);
+        assert!(speed(&cue).abs() < 0.05, "still at {} m/s", speed(&cue));
         let throttle = Controls { throttle: 1.0, brake: 0.0, steering: 0.0, fire: false };
         drive(&mut cue, &Drive::Driver(throttle), 300);
-        assert!(cue.simulation.sample().speed > 2.0, "pulled away to {} m/s", cue.simulation.sample().speed);
+        assert!(speed(&cue) > 2.0, "pulled away to {} m/s", speed(&cue));
     }
 
     /// A vehicle without a gun (the m113) ignores the trigger: no error, no shot, the manoeuvre
@@ -191,7 +193,8 @@ mod tests {
             drive(&mut cue, &Drive::Driver(released), 2);
         }
         assert_eq!(cue.trigger_shots(), Some(0));
-        assert!(cue.simulation.driver().is_some());
+        // the driver's full brake took over from the scenario's 30 km/h
+        assert!(speed(&cue) < 30.0 / 3.6 - 0.1, "still at {} m/s", speed(&cue));
     }
 
     /// A shot per press of the trigger, not per packet it is held in, and none while reloading.
