@@ -58,6 +58,32 @@ pub struct GeometryParams {
     pub max_platform_joint_angle: f64,
 }
 
+/// The checks both ways of giving a hexapod share: its joints' angle limits in (0, π/2] and a leg
+/// range that is one.
+fn joint_angles_and_leg_range(
+    max_base_joint_angle: f64,
+    max_platform_joint_angle: f64,
+    leg_min: f64,
+    leg_max: f64,
+) -> Result<(), HexapodError> {
+    for (field, value) in [
+        ("max_base_joint_angle", max_base_joint_angle),
+        ("max_platform_joint_angle", max_platform_joint_angle),
+    ] {
+        if !(value.is_finite() && value > 0.0 && value <= std::f64::consts::FRAC_PI_2) {
+            return Err(HexapodError::InvalidGeometry { field, requirement: "in (0, π/2] rad", value });
+        }
+    }
+    if leg_max <= leg_min {
+        return Err(HexapodError::InvalidGeometry {
+            field: "leg_max",
+            requirement: "greater than leg_min",
+            value: leg_max,
+        });
+    }
+    Ok(())
+}
+
 impl GeometryParams {
     pub fn validate(&self) -> Result<(), HexapodError> {
         let positive = |field, value: f64| {
@@ -85,22 +111,12 @@ impl GeometryParams {
         };
         below_120("base_pair_separation", self.base_pair_separation)?;
         below_120("platform_pair_separation", self.platform_pair_separation)?;
-        let angle = |field, value: f64| {
-            if value.is_finite() && value > 0.0 && value <= std::f64::consts::FRAC_PI_2 {
-                Ok(())
-            } else {
-                Err(HexapodError::InvalidGeometry { field, requirement: "in (0, π/2] rad", value })
-            }
-        };
-        angle("max_base_joint_angle", self.max_base_joint_angle)?;
-        angle("max_platform_joint_angle", self.max_platform_joint_angle)?;
-        if self.leg_max <= self.leg_min {
-            return Err(HexapodError::InvalidGeometry {
-                field: "leg_max",
-                requirement: "greater than leg_min",
-                value: self.leg_max,
-            });
-        }
+        joint_angles_and_leg_range(
+            self.max_base_joint_angle,
+            self.max_platform_joint_angle,
+            self.leg_min,
+            self.leg_max,
+        )?;
         let hexapod = Hexapod::from_params_unchecked(*self);
         let neutral = hexapod.neutral_leg_lengths();
         for &l in &neutral {
@@ -164,22 +180,12 @@ impl JointGeometry {
         positive("neutral_height", self.neutral_height)?;
         positive("leg_min", self.leg_min)?;
         positive("leg_max", self.leg_max)?;
-        let angle = |field, value: f64| {
-            if value.is_finite() && value > 0.0 && value <= std::f64::consts::FRAC_PI_2 {
-                Ok(())
-            } else {
-                Err(HexapodError::InvalidGeometry { field, requirement: "in (0, π/2] rad", value })
-            }
-        };
-        angle("max_base_joint_angle", self.max_base_joint_angle)?;
-        angle("max_platform_joint_angle", self.max_platform_joint_angle)?;
-        if self.leg_max <= self.leg_min {
-            return Err(HexapodError::InvalidGeometry {
-                field: "leg_max",
-                requirement: "greater than leg_min",
-                value: self.leg_max,
-            });
-        }
+        joint_angles_and_leg_range(
+            self.max_base_joint_angle,
+            self.max_platform_joint_angle,
+            self.leg_min,
+            self.leg_max,
+        )?;
         let hexapod = Hexapod::from_joints_unchecked(*self);
         for l in hexapod.neutral_leg_lengths() {
             if l <= self.leg_min || l >= self.leg_max {
