@@ -8,13 +8,14 @@ offset ± gauge/2). Both must agree to 1e-9 m. The binary is `$TRACKRIDE_BIN`
 """
 
 import csv
-import os
 import pathlib
 import subprocess
 
 import numpy as np
 import pyopencrg  # scripts/requirements-test.txt installs it
 import pytest
+
+from conftest import trackride_binary as binary
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = ROOT / "crates" / "terrain" / "tests" / "data" / "crg"
@@ -32,13 +33,6 @@ SAMPLES = [
 # (gauge, track offset) in m: on long sections, and between them off-centre; all clear of the
 # missing values some samples mark at v = ±1.5 m.
 TRACKS = [(2.0, 0.0), (1.5, 0.2), (1.1, -0.4)]
-
-
-def binary():
-    path = os.environ.get("TRACKRIDE_BIN")
-    if not path:
-        pytest.skip("TRACKRIDE_BIN is not set (scripts/test-all.sh sets it)")
-    return path
 
 
 @pytest.mark.parametrize("name", SAMPLES)

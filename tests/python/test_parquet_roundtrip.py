@@ -9,24 +9,16 @@ prints -0.0 as `0`), which `==` also treats as equal.
 Skipped while the binary has no `run --format` flag.
 """
 
-import os
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from conftest import REPO as ROOT
+from conftest import trackride_binary as binary
+
 pq = pytest.importorskip("pyarrow.parquet")
 pa = pytest.importorskip("pyarrow")
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def binary():
-    path = os.environ.get("TRACKRIDE_BIN") or str(ROOT / "target/release/trackride")
-    if not Path(path).exists():
-        pytest.skip(f"no trackride binary at {path} (scripts/test-all.sh builds it)")
-    return path
 
 
 def trackride(*args):

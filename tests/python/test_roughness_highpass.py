@@ -8,23 +8,16 @@ trackride's figure must agree to rounding.
 """
 
 import json
-import os
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy import signal
 
+from conftest import trackride_binary as binary
+
 FOOT = 0.3048
 TEN_FEET = 3.048
-
-
-def binary():
-    path = os.environ.get("TRACKRIDE_BIN") or str(Path(__file__).resolve().parents[2] / "target/release/trackride")
-    if not Path(path).exists():
-        pytest.skip(f"no trackride binary at {path} (scripts/test-all.sh builds it)")
-    return path
 
 
 def trackride(*args):

@@ -7,15 +7,15 @@ gives back the exact doubles; empty cells are the Parquet file's nulls.
 """
 
 import csv
-import os
 import subprocess
-from pathlib import Path
 
 import pytest
 
+from conftest import REPO as ROOT
+from conftest import trackride_binary as binary
+
 pq = pytest.importorskip("pyarrow.parquet")
 
-ROOT = Path(__file__).resolve().parents[2]
 
 SPEC = """
 [scenario]
@@ -37,13 +37,6 @@ point = [0.0, 1.5, 0.0]
 "events.0.impulse" = [1000.0, 1e6]
 seed = [1, 2]
 """
-
-
-def binary():
-    path = os.environ.get("TRACKRIDE_BIN") or str(ROOT / "target/release/trackride")
-    if not Path(path).exists():
-        pytest.skip(f"no trackride binary at {path} (scripts/test-all.sh builds it)")
-    return path
 
 
 def test_the_parquet_table_is_the_csv_table(tmp_path):

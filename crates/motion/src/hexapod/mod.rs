@@ -58,6 +58,14 @@ pub struct GeometryParams {
     pub max_platform_joint_angle: f64,
 }
 
+fn positive(field: &'static str, value: f64) -> Result<(), HexapodError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(HexapodError::InvalidGeometry { field, requirement: "positive and finite", value })
+    }
+}
+
 /// The checks both ways of giving a hexapod share: its joints' angle limits in (0, π/2] and a leg
 /// range that is one.
 fn joint_angles_and_leg_range(
@@ -86,13 +94,6 @@ fn joint_angles_and_leg_range(
 
 impl GeometryParams {
     pub fn validate(&self) -> Result<(), HexapodError> {
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(HexapodError::InvalidGeometry { field, requirement: "positive and finite", value })
-            }
-        };
         positive("base_radius", self.base_radius)?;
         positive("platform_radius", self.platform_radius)?;
         positive("neutral_height", self.neutral_height)?;
@@ -170,13 +171,6 @@ impl JointGeometry {
                 return Err(HexapodError::InvalidGeometry { field, requirement: "finite", value });
             }
         }
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(HexapodError::InvalidGeometry { field, requirement: "positive and finite", value })
-            }
-        };
         positive("neutral_height", self.neutral_height)?;
         positive("leg_min", self.leg_min)?;
         positive("leg_max", self.leg_max)?;

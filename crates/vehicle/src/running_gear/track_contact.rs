@@ -68,16 +68,6 @@ impl TrackParams {
             ));
         }
         non_negative("track.shoe_thickness", self.shoe_thickness)?;
-        if self.shoe_thickness >= crate::error::MAX_ROLLING_RADIUS {
-            return Err(VehicleError::param(
-                "track.shoe_thickness",
-                format!(
-                    "must be under {} m, got {} m",
-                    crate::error::MAX_ROLLING_RADIUS,
-                    self.shoe_thickness
-                ),
-            ));
-        }
         if self.loop_length() > MAX_LOOP_LENGTH {
             return Err(VehicleError::param(
                 "track.shoe_count",
