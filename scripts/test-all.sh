@@ -5,6 +5,8 @@
 # chromium when a browser test is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A fresh clone gains nothing from incremental caches, and they would double the target folder.
+export CARGO_INCREMENTAL=0
 
 # Debian's chromium for the headless-browser tests (Rust: crates/trackride/tests/view_cli.rs;
 # Python: tests/python/test_*browser*.py, test_view*.py); without it those tests skip.

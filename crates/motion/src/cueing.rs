@@ -105,6 +105,21 @@ pub trait MotionCueing {
     fn tilt_limited_samples(&self) -> u64 {
         0
     }
+    /// The optimiser's counts so far, for a cueing that solves a problem each update (the MPC).
+    fn solver_stats(&self) -> Option<SolverStats> {
+        None
+    }
+}
+
+/// Statistics of an optimising cueing's solutions so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct SolverStats {
+    pub solves: u64,
+    /// Solutions that did not reach Solved or AlmostSolved (the previous plan is used then).
+    pub failures: u64,
+    /// Solutions with a positive slack (a soft constraint had to give).
+    pub slack_active: u64,
+    pub iterations: u64,
 }
 
 impl MotionCueing for Cueing {

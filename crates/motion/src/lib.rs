@@ -40,7 +40,7 @@ pub mod tuning;
 pub mod vestibular;
 pub mod washout;
 
-pub use cueing::{Cueing, MotionCueing, PlatformCommand};
+pub use cueing::{Cueing, MotionCueing, PlatformCommand, SolverStats};
 pub use hexapod::{Hexapod, HexapodError};
 pub use limiting::{LimitCounts, LimitFlags, LimiterParams};
 pub use limits::AxisLimits;

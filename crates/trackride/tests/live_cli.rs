@@ -120,6 +120,8 @@ fn packets_arrive_at_the_rate_without_gaps_and_within_limits() {
     let s = stats(&stats_path);
     assert_eq!(s["packets_sent"].as_u64().unwrap() as usize, packets.len());
     assert_eq!(s["stop_reason"], "duration");
+    assert_eq!(s["cueing"], "classical");
+    assert!(s["solver"].is_null(), "{}", s["solver"]);
     for key in ["p50_us", "p99_us", "max_us"] {
         assert!(s["compute"][key].as_f64().unwrap() > 0.0);
         assert!(s["send_jitter"][key].as_f64().is_some());
@@ -299,12 +301,46 @@ fn bad_input_is_one_line_naming_the_flag_exit_2() {
         (vec!["live", sc, "--udp-out", out, "--duration", "abc"], "--duration"),
         (vec!["live", sc, "--udp-out", out, "--platform", "nope"], "--platform"),
         (vec!["live", sc, "--udp-out", out, "--stats", "/no/such/dir/s.json"], "--stats"),
+        (vec!["live", sc, "--udp-out", out, "--washout", "/no/such/washout.toml"], "--washout"),
     ] {
         let stderr = usage_error(&args);
         assert!(stderr.contains(flag), "{args:?}: {stderr}");
     }
     let missing = usage_error(&["live", "/no/such/scenario.toml", "--udp-out", out]);
     assert!(missing.contains("/no/such/scenario.toml"), "{missing}");
+}
+
+/// `--cueing mpc`: the same packets, guard and parking as the classical washout, one QP solve per
+/// 10 ms of simulated time, every solve converged, and the cueing named in `--stats`.
+#[test]
+fn mpc_cueing_drives_the_platform_within_its_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let (socket, addr) = receiver();
+    let stats_path = dir.path().join("stats.json");
+    let child = command()
+        .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--cueing", "mpc"])
+        .args(["--duration", "1.5", "--ramp", "0.3", "--quiet", "--stats", stats_path.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let packets = collect(&socket, Duration::from_secs(30));
+    let out = finish(child);
+    assert_success(&out);
+    check_packets(&packets);
+    let s = stats(&stats_path);
+    assert_eq!(s["cueing"], "mpc");
+    let solver = &s["solver"];
+    let simulated = s["simulation_time_s"].as_f64().unwrap();
+    let solves = solver["solves"].as_u64().unwrap();
+    let expected = (simulated / 0.01).round() as u64;
+    assert!(solves.abs_diff(expected) <= 1, "{solves} solves in {simulated} s simulated");
+    assert_eq!(solver["failures"], 0, "{solver}");
+    assert!(solver["iterations"].as_u64().unwrap() >= solves, "{solver}");
+    assert!(
+        packets.iter().any(|(_, p)| p.pose.iter().any(|v| v.abs() > 1e-4)),
+        "the MPC never moved the platform"
+    );
 }
 
 /// The fire trigger through the real binary: a press fires the gun once (the reload ignores a

@@ -29,7 +29,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
 
-use crate::cueing::{MotionCueing, PlatformCommand};
+use crate::cueing::{MotionCueing, PlatformCommand, SolverStats};
 use crate::hexapod::Hexapod;
 use crate::limiting::{LimitCounts, LimiterParams, MotionLimiter};
 use crate::pose::Pose;
@@ -100,17 +100,6 @@ pub enum MpcError {
     Invalid { key: &'static str, requirement: &'static str },
     #[error("mpc: the solver could not be set up: {0}")]
     Solver(String),
-}
-
-/// Statistics of the solutions so far.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct MpcStats {
-    pub solves: u64,
-    /// Solutions that did not reach Solved or AlmostSolved (the previous plan is used then).
-    pub failures: u64,
-    /// Solutions with a positive slack (a soft constraint had to give).
-    pub slack_active: u64,
-    pub iterations: u64,
 }
 
 /// The condensed prediction: for each checkpoint, the pose and rate as affine functions of
@@ -216,7 +205,7 @@ pub struct MpcCueing {
     hexapod: Hexapod,
     platform: Platform,
     counts: LimitCounts,
-    stats: MpcStats,
+    stats: SolverStats,
 }
 
 impl std::fmt::Debug for MpcCueing {
@@ -359,12 +348,12 @@ impl MpcCueing {
             // solve on the first sample
             since_update: f64::INFINITY,
             counts: LimitCounts::default(),
-            stats: MpcStats::default(),
+            stats: SolverStats::default(),
         };
         mpc.fill_constant_rows();
         // Set up now (not on the first sample) so a bad setting fails here.
         mpc.solve(&DVector::zeros(ND));
-        mpc.stats = MpcStats::default();
+        mpc.stats = SolverStats::default();
         mpc.input = [0.0; 6];
         if mpc.solver.is_none() {
             return Err(MpcError::Solver("setup failed".into()));
@@ -376,7 +365,7 @@ impl MpcCueing {
         &self.params
     }
 
-    pub fn stats(&self) -> MpcStats {
+    pub fn stats(&self) -> SolverStats {
         self.stats
     }
 
@@ -540,5 +529,8 @@ impl MotionCueing for MpcCueing {
     }
     fn limit_counts(&self) -> LimitCounts {
         self.counts
+    }
+    fn solver_stats(&self) -> Option<SolverStats> {
+        Some(self.stats)
     }
 }

@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use motion::SolverStats;
 use serde::Serialize;
 
 use super::control::{ControlCounts, ControlReceiver, ControlState, Controls};
@@ -18,6 +19,7 @@ use super::pacing::{Clock, Pacer, SystemClock};
 use super::protocol::{status, Encoder, Format, PlatformPacket};
 use super::safety::{self, Effort, Limiter, Limits};
 use super::stats::{Histogram, Summary};
+use crate::commands::cueing_choice::CueingKind;
 
 /// What the source is driven by this period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,6 +112,11 @@ pub struct Report {
     /// Shots fired by the control packets' trigger (0 for a vehicle without a gun); null without
     /// `--control-in` or with `--test-signal`.
     pub trigger_shots: Option<u64>,
+    /// The cueing that drove the platform (`classical` or `mpc`); null with `--test-signal`.
+    pub cueing: Option<CueingKind>,
+    /// The MPC's solver counts (solves, failed solves, solves with a soft constraint given,
+    /// interior-point iterations); null unless `--cueing mpc`.
+    pub solver: Option<SolverStats>,
 }
 
 /// Where the loop's datagrams go: a UDP socket, or a recorder in tests.
@@ -218,6 +225,8 @@ pub fn run_loop_with<S: MotionSource, P: Platform, C: Clock, K: PacketSink, I: C
         workspace_overrides: 0,
         control: None,
         trigger_shots: None,
+        cueing: None,
+        solver: None,
     };
 
     let start = clock.now();

@@ -1,5 +1,6 @@
 //! `trackride live SCENARIO.toml --platform PRESET --udp-out HOST:PORT [--rate HZ]
-//! [--format trackride|text] [--control-in HOST:PORT] [--duration S] [--stats FILE.json] [--quiet]`:
+//! [--format trackride|text|moog|flypt] [--cueing classical|mpc] [--washout FILE]
+//! [--control-in HOST:PORT] [--duration S] [--stats FILE.json] [--quiet]`:
 //! the vehicle model, motion cueing and hexapod kinematics in a loop paced to the wall clock,
 //! sending one platform command per output period over UDP and taking the driver's controls over
 //! UDP. Packet formats, safety behaviour and timing: docs/live.md.
@@ -21,6 +22,8 @@ use std::sync::Arc;
 use anyhow::{anyhow, Result};
 
 use crate::args;
+use crate::commands::cue::load_washout;
+use crate::commands::cueing_choice::CueingKind;
 use crate::error::usage;
 use control::ControlReceiver;
 use engine::{Io, LoopConfig, Report, StopReason};
@@ -38,6 +41,13 @@ pub struct Args {
     /// Platform file (TOML, docs/motion.md) instead of a preset.
     #[arg(long, conflicts_with = "platform")]
     pub platform_file: Option<PathBuf>,
+    /// Cueing algorithm; the safety limiter follows either.
+    #[arg(long, value_enum, default_value_t = CueingKind::Classical)]
+    pub cueing: CueingKind,
+    /// Washout parameters (TOML; keys in docs/motion.md), e.g. from `trackride cue --tune`.
+    /// Defaults when omitted.
+    #[arg(long)]
+    pub washout: Option<PathBuf>,
     /// Where platform packets go, HOST:PORT (e.g. 127.0.0.1:7400).
     #[arg(long, value_name = "HOST:PORT")]
     pub udp_out: String,
@@ -141,6 +151,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(path) = &args.stats {
         crate::output::check_output_path(path, "--stats")?;
     }
+    let washout = load_washout(args.washout.as_deref())?;
     let loaded = Loaded::from_file(&args.scenario)?;
     let dt = loaded.scenario.dt;
     let steps = steps_per_packet(&args.rate, dt)?;
@@ -192,14 +203,15 @@ pub fn run(args: Args) -> Result<()> {
         let mut signal = test_signal::TestSignal::new(engine::Platform::limits(&platform), period);
         engine::run_loop(&mut signal, &platform, &config, &mut io)
     } else {
-        let mut vehicle = source::VehicleCue::new(&loaded, steps, &platform, duration)?;
+        let mut vehicle = source::VehicleCue::new(&loaded, steps, &platform, args.cueing, washout, duration)?;
         if io.control.is_some() && !vehicle.has_gun() && !args.quiet {
             eprintln!(
                 "live: the {} has no gun: the control packets' fire trigger is ignored",
                 loaded.scenario.vehicle.label()
             );
         }
-        engine::run_loop(&mut vehicle, &platform, &config, &mut io)
+        let report = engine::run_loop(&mut vehicle, &platform, &config, &mut io);
+        Report { cueing: Some(args.cueing), solver: vehicle.solver_stats(), ..report }
     };
 
     if let Some(path) = &args.stats {

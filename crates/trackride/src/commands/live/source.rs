@@ -1,12 +1,12 @@
 //! The real motion source and platform: the scenario's vehicle model, stepped by the scenario's
-//! own [`Session`] (the loop `trackride run` and the FMU step), through the motion crate's washout
-//! cueing, onto one of its hexapod presets.
+//! own [`Session`] (the loop `trackride run` and the FMU step), through the motion crate's
+//! cueing (classical washout or MPC, `--cueing`), onto one of its hexapod presets.
 //!
 //! The vehicle and the cueing both step at the scenario's `dt`; one output period is a whole
 //! number of those steps, and the packet carries the pose after the last of them.
 
 use anyhow::Result;
-use motion::{Cueing, LimiterParams, Pose, WashoutParams};
+use motion::{MotionCueing, Pose, SolverStats, WashoutParams};
 use scenario::columns::SEAT_START;
 use scenario::Session;
 use vehicle::DriverInput;
@@ -14,7 +14,7 @@ use vehicle::DriverInput;
 use super::control::Controls;
 use super::engine::{Drive, MotionSource, Platform};
 use super::safety::{AxisLimits, Limits};
-use crate::error::usage;
+use crate::commands::cueing_choice::{make_cueing, CueingKind};
 use scenario::Loaded;
 
 /// A motion-crate platform preset: its limits and kinematics.
@@ -58,7 +58,7 @@ impl Platform for PresetPlatform {
 pub struct VehicleCue {
     /// The scenario's ride; its trigger fires at the scenario's aim (`scenario::model::aim`).
     session: Session,
-    cueing: Cueing,
+    cueing: Box<dyn MotionCueing>,
     steps_per_packet: u64,
     /// The vehicle has a gun; without one the trigger is ignored (said once at start-up, by
     /// `live::run`), so a press costs nothing.
@@ -70,12 +70,15 @@ pub struct VehicleCue {
 }
 
 impl VehicleCue {
-    /// Builds the scenario's vehicle, course, manoeuvre and events. `duration` (s, if longer than
-    /// the scenario's) lengthens the course so that the run does not drive off its end.
+    /// Builds the scenario's vehicle, course, manoeuvre and events, and the chosen cueing at the
+    /// scenario's `dt`. `duration` (s, if longer than the scenario's) lengthens the course so that
+    /// the run does not drive off its end.
     pub fn new(
         loaded: &Loaded,
         steps_per_packet: u64,
         platform: &PresetPlatform,
+        cueing: CueingKind,
+        washout: WashoutParams,
         duration: Option<f64>,
     ) -> Result<Self> {
         let mut loaded = loaded.clone();
@@ -85,10 +88,14 @@ impl VehicleCue {
         }
         let dt = loaded.scenario.dt;
         let session = Session::new(loaded)?;
-        let cueing = Cueing::new(&platform.preset, WashoutParams::default(), LimiterParams::default(), dt)
-            .map_err(|e| usage(format!("cueing: {e}")))?;
+        let cueing = make_cueing(cueing, &platform.preset, washout, dt)?;
         let has_gun = session.ride().has_gun();
         Ok(Self { session, cueing, steps_per_packet, has_gun, trigger_held: false, shots: 0 })
+    }
+
+    /// The MPC's solver counts so far; `None` for the classical washout.
+    pub fn solver_stats(&self) -> Option<SolverStats> {
+        self.cueing.solver_stats()
     }
 
     /// Whether the vehicle has a gun for the trigger to fire.
@@ -146,7 +153,8 @@ mod tests {
     fn built_in_cue() -> VehicleCue {
         let loaded = Loaded::builtin().unwrap();
         let platform = PresetPlatform::named(None).unwrap();
-        VehicleCue::new(&loaded, 10, &platform, None).unwrap()
+        VehicleCue::new(&loaded, 10, &platform, CueingKind::Classical, WashoutParams::default(), None)
+            .unwrap()
     }
 
     /// m/s, the vehicle's speed after the last packet.
@@ -183,7 +191,9 @@ mod tests {
         loaded.scenario.vehicle.preset = Some("m113".into());
         loaded.scenario.events.clear();
         let platform = PresetPlatform::named(None).unwrap();
-        let mut cue = VehicleCue::new(&loaded, 10, &platform, None).unwrap();
+        let mut cue =
+            VehicleCue::new(&loaded, 10, &platform, CueingKind::Classical, WashoutParams::default(), None)
+                .unwrap();
         assert!(!cue.has_gun());
         assert!(built_in_cue().has_gun());
         let held = Controls { throttle: 0.0, brake: 1.0, steering: 0.0, fire: true };
