@@ -393,20 +393,16 @@ impl Spec {
             }
             let scenario = Scenario::deserialize(toml::Value::Table(table)).map_err(|e| {
                 let message = e.to_string().replace('\n', " ");
-                let blamed = keys.iter().find(|k| message.contains(k.rsplit('.').next().unwrap_or(k)));
-                self.run_error(index, &keys, &values, blamed, message.trim())
+                self.run_error(index, &keys, &values, blamed_key(&keys, &message), message.trim())
             })?;
             scenario.check().map_err(|e| {
-                // the scenario's messages name keys as `[motion] speed_kmh`: match the key's own name
-                let blamed = keys.iter().find(|k| e.message.contains(k.rsplit('.').next().unwrap_or(k)));
-                self.run_error(index, &keys, &values, blamed, &e.message)
+                self.run_error(index, &keys, &values, blamed_key(&keys, &e.message), &e.message)
             })?;
             let loaded = Loaded { scenario, name: self.base_name.clone(), base_dir: self.base_dir.clone() };
             // the vehicle with its overrides (cheap); the whole model of the first run below
             crate::model::vehicle_params(&loaded).map_err(|e| {
                 let message = e.to_string();
-                let blamed = keys.iter().find(|k| message.contains(k.rsplit('.').next().unwrap_or(k)));
-                self.run_error(index, &keys, &values, blamed, &message)
+                self.run_error(index, &keys, &values, blamed_key(&keys, &message), &message)
             })?;
             runs.push(Run { index, values, loaded });
         }
@@ -449,6 +445,30 @@ impl Spec {
             None => Error::invalid(format!("{}: {detail}", self.name)),
         }
     }
+}
+
+/// The varied key a scenario message is about. The scenario names keys as `[motion] speed_kmh`, so
+/// a key whose table and name both appear wins over one whose name alone does (`terrain.rms` and
+/// `vehicle.rms` are told apart by their tables); the name must stand as a whole word.
+fn blamed_key<'k>(keys: &'k [String], message: &str) -> Option<&'k String> {
+    fn named(k: &str) -> (&str, &str) {
+        k.rsplit_once('.').unwrap_or(("", k))
+    }
+    keys.iter()
+        .find(|k| {
+            let (table, leaf) = named(k);
+            !table.is_empty() && contains_word(message, &format!("[{table}] {leaf}"))
+        })
+        .or_else(|| keys.iter().find(|k| contains_word(message, named(k).1)))
+}
+
+fn contains_word(text: &str, word: &str) -> bool {
+    let is_name = |c: char| c.is_alphanumeric() || c == '_';
+    text.match_indices(word).any(|(at, _)| {
+        let before = text[..at].chars().next_back();
+        let after = text[at + word.len()..].chars().next();
+        !before.is_some_and(is_name) && !after.is_some_and(is_name)
+    })
 }
 
 fn distribution(spec: &toml::Value) -> std::result::Result<Distribution, String> {
@@ -888,6 +908,18 @@ mod tests {
         let err = spec(&inline("[grids]\nseed = [1]\n")).unwrap_err().to_string();
         assert!(err.starts_with("s.toml:1: unknown key 'grids'"), "{err}");
         assert!(!err.contains('\n'));
+    }
+
+    #[test]
+    fn the_blamed_key_is_the_one_whose_table_and_whole_name_the_message_gives() {
+        let body = "[grid]\n\"terrain.type\" = [\"iso8608\"]\n\"terrain.rms\" = [0.01]\n\
+                    \"terrain.rms_definition\" = [\"bogus\"]\n";
+        let err = runs_of(&inline(body)).unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:4: [grid] terrain.rms_definition: run 0"), "{err}");
+        let keys = ["vehicle.mass".to_string(), "terrain.length".to_string(), "motion.length".to_string()];
+        assert_eq!(blamed_key(&keys, "[motion] length: must be positive"), Some(&keys[2]));
+        assert_eq!(blamed_key(&keys, "length must be positive"), Some(&keys[1]));
+        assert_eq!(blamed_key(&keys, "masses disagree"), None);
     }
 
     #[test]
