@@ -1,10 +1,12 @@
 """`trackride.run` reports what `trackride run` writes (summary.json and timeseries.csv, bit for
 bit) for a scenario given as a path, TOML text or a dict; bad input raises the CLI's message;
-scenarios and results pickle; the GIL is released while the model runs."""
+scenarios and results pickle; the GIL is released while the model runs, and Ctrl-C stops it."""
 
 import csv
 import json
+import os
 import pickle
+import signal
 import threading
 import time
 from pathlib import Path
@@ -160,3 +162,34 @@ def test_the_gil_is_released_while_the_model_runs(scenario_file):
     thread.join()
     assert done["seconds"] > 0.05, done
     assert longest < 0.5 * done["seconds"], (longest, done)
+
+
+LONG_IDLE = """\
+duration = 36000.0
+output_rate = 10.0
+
+[vehicle]
+preset = "mbt"
+
+[terrain]
+type = "flat"
+
+[motion]
+speed_kmh = 0.0
+"""
+
+
+def test_ctrl_c_stops_a_run_with_keyboard_interrupt():
+    # Ten simulated hours take far longer than the second the test waits; Python's SIGINT
+    # handler must reach the run while it steps, not only after it returns.
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            trackride.run(LONG_IDLE)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - start < 5.0
+    # the interpreter and the package go on as before
+    assert trackride.run(SCENARIO).timeseries["t"][-1] == pytest.approx(4.0)

@@ -6,6 +6,7 @@
 //! carrying the CLI's one-line message. Everything else (loading, checking, stepping, reports) is
 //! the scenario crate's, so Python gets the same numbers as `trackride`.
 
+use std::cell::Cell;
 use std::path::{Path, PathBuf};
 
 use numpy::{PyArray1, PyReadonlyArray1};
@@ -14,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use scenario::reports::{self, ComfortOptions, SeatRecord};
 use scenario::sweep::{self, Column, Kind, Outcome, Run, Spec};
-use scenario::{ColumnRecorder, Loaded, Session};
+use scenario::{ColumnRecorder, Loaded, SampleSink, Session};
 use serde_json::Value;
 
 pyo3::create_exception!(
@@ -225,6 +226,44 @@ fn check_scenario(py: Python<'_>, kind: &str, payload: &str, name: &str, base_di
 
 type Timeseries = Option<(Vec<String>, Vec<Vec<f64>>)>;
 
+/// Ctrl-C during a run: every [`scenario::PROGRESS_EVERY`] steps the GIL is taken for a moment to
+/// run Python's signal handlers; when one raises (KeyboardInterrupt), the run stops at its next
+/// row and the exception is raised in place of its result.
+#[derive(Default)]
+struct Interrupt {
+    raised: Cell<Option<PyErr>>,
+    stopping: Cell<bool>,
+}
+
+impl Interrupt {
+    fn check(&self) {
+        if self.stopping.get() {
+            return;
+        }
+        if let Err(raised) = Python::attach(|py| py.check_signals()) {
+            self.raised.set(Some(raised));
+            self.stopping.set(true);
+        }
+    }
+
+    fn sink(&self) -> StopOnInterrupt<'_> {
+        StopOnInterrupt(&self.stopping)
+    }
+}
+
+/// The sink that ends a run once [`Interrupt::check`] saw a signal handler raise.
+struct StopOnInterrupt<'a>(&'a Cell<bool>);
+
+impl SampleSink for StopOnInterrupt<'_> {
+    fn push_row(&mut self, _row: &[f64]) -> std::result::Result<(), String> {
+        if self.0.get() {
+            Err("interrupted".to_string())
+        } else {
+            Ok(())
+        }
+    }
+}
+
 /// Runs a scenario with the GIL released: `(summary, timeseries)`, the summary.json dict and the
 /// columns by name as float64 arrays (the vectors handed to numpy, not copied), or `None`
 /// without `timeseries`.
@@ -237,19 +276,27 @@ fn run<'py>(
     base_dir: &str,
     timeseries: bool,
 ) -> PyResult<(Bound<'py, PyAny>, Option<Bound<'py, PyDict>>)> {
-    let (summary, columns) = py
-        .detach(|| -> scenario::Result<(Value, Timeseries)> {
+    let (result, interrupted) = py.detach(|| {
+        let interrupt = Interrupt::default();
+        let result = (|| -> scenario::Result<(Value, Timeseries)> {
             let mut session = Session::new(load(kind, payload, name, base_dir)?)?;
+            let mut stop = interrupt.sink();
+            let mut progress = |_| interrupt.check();
             if !timeseries {
-                return Ok((session.run_with_summary(&mut [], &mut |_| {})?, None));
+                return Ok((session.run_with_summary(&mut [&mut stop], &mut progress)?, None));
             }
             let rows = usize::try_from(session.timing().rows).unwrap_or(0);
             let names = session.columns().to_vec();
             let mut sink = ColumnRecorder::new(names.len(), rows);
-            let summary = session.run_with_summary(&mut [&mut sink], &mut |_| {})?;
+            let summary = session.run_with_summary(&mut [&mut stop, &mut sink], &mut progress)?;
             Ok((summary, Some((names, sink.columns))))
-        })
-        .map_err(py_err)?;
+        })();
+        (result, interrupt.raised.take())
+    });
+    if let Some(raised) = interrupted {
+        return Err(raised);
+    }
+    let (summary, columns) = result.map_err(py_err)?;
     let summary = json_to_py(py, &summary)?;
     let columns = match columns {
         None => None,
