@@ -192,7 +192,11 @@ pub struct MpcCueing {
     p: CscMatrix<f64>,
     a_pattern: CscMatrix<f64>,
     settings: DefaultSettings<f64>,
-    /// The constraint matrix's values, column by column (dense pattern), rewritten each update.
+    /// The constraint matrix, dense and column by column, rewritten each update.
+    a_dense: Vec<f64>,
+    /// For each stored entry of A, its index in `a_dense`.
+    a_gather: Vec<usize>,
+    /// The stored entries of A (its sparse pattern), gathered from `a_dense` each update.
     a_values: Vec<f64>,
     b_values: Vec<f64>,
     q_values: Vec<f64>,
@@ -217,6 +221,11 @@ impl std::fmt::Debug for MpcCueing {
 /// Rows of the constraint matrix: per checkpoint, pose (2×6), rate (2×6), legs (2×6); then the
 /// accelerations' bounds (2 per variable) and the slack's sign.
 const ROWS_PER_CHECKPOINT: usize = 36;
+
+/// Below this fraction of a checkpoint's largest entry, an entry of the prediction's input map is
+/// a structural zero that the matrix exponential left as rounding (a pose moved by another axis'
+/// acceleration).
+const STRUCTURAL_ZERO: f64 = 1e-12;
 
 impl MpcCueing {
     /// `dt` is the sample interval (s).
@@ -297,21 +306,39 @@ impl MpcCueing {
             colptr.push(rowval.len());
         }
         let p = CscMatrix::new(nvar, nvar, colptr, rowval, nzval);
-        // A: dense in the state rows; each variable has its two bound rows; the slack −1 in every
-        // state row and in its own sign row.
+        // A: each state row holds the variables that move it (a pose or rate row its own axis'
+        // accelerations up to its checkpoint, a leg row those of every axis), each variable its two
+        // bound rows, the slack −1 in every state row and in its own sign row. Leaving out the
+        // structural zeros keeps the KKT factorisation to the leg rows' dense part.
+        let moves = |r: usize, c: usize| -> bool {
+            let (k, within) = (r / ROWS_PER_CHECKPOINT, r % ROWS_PER_CHECKPOINT);
+            let su = &prediction.su[k];
+            let scale = su.amax();
+            let moved = |s: usize| su[(s, c)].abs() > STRUCTURAL_ZERO * scale;
+            match within {
+                0..=11 => moved(within / 2),
+                12..=23 => moved(6 + (within - 12) / 2),
+                _ => (0..6).any(moved),
+            }
+        };
         let (mut colptr, mut rowval) = (vec![0], Vec::new());
         for c in 0..nvar {
-            rowval.extend(0..state_rows);
             if c < nvar - 1 {
+                rowval.extend((0..state_rows).filter(|&r| moves(r, c)));
                 rowval.push(state_rows + 2 * c);
                 rowval.push(state_rows + 2 * c + 1);
             } else {
+                rowval.extend(0..state_rows);
                 rowval.push(rows - 1);
             }
             colptr.push(rowval.len());
         }
+        let a_gather: Vec<usize> = (0..nvar)
+            .flat_map(|c| rowval[colptr[c]..colptr[c + 1]].iter().map(move |&r| c * rows + r))
+            .collect();
         let a_values = vec![0.0; rowval.len()];
         let a = CscMatrix::new(rows, nvar, colptr, rowval, a_values.clone());
+        let a_dense = vec![0.0; rows * nvar];
         let settings = DefaultSettings::<f64> {
             verbose: false,
             presolve_enable: false,
@@ -320,6 +347,8 @@ impl MpcCueing {
             tol_gap_abs: 1e-6,
             tol_gap_rel: 1e-6,
             tol_feas: 1e-6,
+            iterative_refinement_reltol: 1e-9,
+            iterative_refinement_abstol: 1e-9,
             ..DefaultSettings::default()
         };
         let b_values = vec![1.0; rows];
@@ -338,6 +367,8 @@ impl MpcCueing {
             p,
             a_pattern: a,
             settings,
+            a_dense,
+            a_gather,
             a_values,
             b_values,
             q_values,
@@ -371,20 +402,15 @@ impl MpcCueing {
 
     /// The input-bound rows and the slack column never change.
     fn fill_constant_rows(&mut self) {
-        let state_rows = self.rows - 2 * (self.nvar - 1) - 1;
-        let per_column = state_rows + 2;
-        for c in 0..self.nvar {
-            let base = c * per_column;
-            if c < self.nvar - 1 {
-                self.a_values[base + state_rows] = 1.0;
-                self.a_values[base + state_rows + 1] = -1.0;
-            } else {
-                for r in 0..state_rows {
-                    self.a_values[base + r] = -1.0;
-                }
-                self.a_values[base + state_rows] = -1.0;
-            }
+        let (rows, nu) = (self.rows, self.nvar - 1);
+        let state_rows = rows - 2 * nu - 1;
+        for c in 0..nu {
+            self.a_dense[c * rows + state_rows + 2 * c] = 1.0;
+            self.a_dense[c * rows + state_rows + 2 * c + 1] = -1.0;
         }
+        let slack = &mut self.a_dense[nu * rows..];
+        slack[..state_rows].fill(-1.0);
+        slack[rows - 1] = -1.0;
         let lim = &self.platform.limits;
         let frac = self.params.acceleration_fraction;
         for c in 0..self.nvar - 1 {
@@ -408,8 +434,7 @@ impl MpcCueing {
         let hp = self.hexapod.params();
         let m = self.params.stroke_margin;
         let lim = self.platform.limits;
-        let state_rows = self.rows - 2 * nu - 1;
-        let per_column = state_rows + 2;
+        let stride = self.rows;
         for (k, ((sx, su), sd)) in pr.sx.iter().zip(&pr.su).zip(&pr.sd).enumerate() {
             // the free response (U = 0) of pose and rate at this checkpoint
             let free = sx * &self.state + sd * d;
@@ -423,8 +448,8 @@ impl MpcCueing {
                     self.b_values[r] = hi - free[s];
                     self.b_values[r + 1] = free[s] - lo;
                     for c in 0..nu {
-                        self.a_values[c * per_column + r] = su[(s, c)];
-                        self.a_values[c * per_column + r + 1] = -su[(s, c)];
+                        self.a_dense[c * stride + r] = su[(s, c)];
+                        self.a_dense[c * stride + r + 1] = -su[(s, c)];
                     }
                 }
             }
@@ -439,10 +464,13 @@ impl MpcCueing {
                 self.b_values[r + 1] = -lo;
                 for c in 0..nu {
                     let v: f64 = (0..6).map(|j| jac[leg][j] * su[(j, c)]).sum();
-                    self.a_values[c * per_column + r] = v;
-                    self.a_values[c * per_column + r + 1] = -v;
+                    self.a_dense[c * stride + r] = v;
+                    self.a_dense[c * stride + r + 1] = -v;
                 }
             }
+        }
+        for (value, &at) in self.a_values.iter_mut().zip(&self.a_gather) {
+            *value = self.a_dense[at];
         }
         self.stats.solves += 1;
         let updated = match &mut self.solver {
@@ -532,5 +560,40 @@ impl MotionCueing for MpcCueing {
     }
     fn solver_stats(&self) -> Option<SolverStats> {
         Some(self.stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets;
+
+    #[test]
+    fn the_constraint_pattern_leaves_out_only_zeros() {
+        let platform = presets::default_platform();
+        let mut mpc =
+            MpcCueing::new(&platform, MpcParams::default(), LimiterParams::default(), 0.01).unwrap();
+        for i in 0..60 {
+            let t = i as f64 * 0.01;
+            mpc.step([3.0 * (2.0 * t).sin(), 1.5, 9.80665 + (5.0 * t).cos()], [0.2 * t.sin(), 0.1, -0.05]);
+        }
+        let mut stored = vec![false; mpc.a_dense.len()];
+        for &at in &mpc.a_gather {
+            stored[at] = true;
+        }
+        let largest = mpc.a_dense.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (at, v) in mpc.a_dense.iter().enumerate() {
+            let (c, r) = (at / mpc.rows, at % mpc.rows);
+            assert!(stored[at] || v.abs() <= 1e-12 * largest, "row {r}, column {c}: {v} left out");
+        }
+        // Counted by hand: at checkpoint k (blocks 0..=k) a pose or rate row holds its axis'
+        // k + 1 accelerations, a leg row all six axes' 6(k + 1); the slack is in every state row and
+        // its sign row; each acceleration has two bound rows.
+        let nb = mpc.params.blocks.len();
+        let triangle = nb * (nb + 1) / 2;
+        let state_rows = ROWS_PER_CHECKPOINT * nb;
+        let expected = 24 * triangle + 12 * 6 * triangle + (state_rows + 1) + 2 * NU * nb;
+        assert_eq!(mpc.a_gather.len(), expected);
+        assert_eq!(expected, 1681);
     }
 }
