@@ -81,7 +81,7 @@ pub struct Requirements {
     pub meets_all: bool,
 }
 
-fn quantile_abs(values: &mut [f64], q: f64) -> f64 {
+pub(crate) fn quantile_abs(values: &mut [f64], q: f64) -> f64 {
     if values.is_empty() {
         return 0.0;
     }

@@ -11,8 +11,9 @@
 //! Tuning: Nelder–Mead (argmin) on the logarithms of the washout's gains, break frequencies and
 //! tilt limits (14 numbers, the damping ratios kept), minimising
 //! RMS(perceived f error)² + w·RMS(perceived ω error)² + a penalty on the unlimited washout's
-//! excursion, velocity and acceleration needs above (1 − margin) of the platform's limits and on
-//! its poses closer than `margin_m` to the stroke ends. The start simplex is the start point plus
+//! excursion (every sample) and its velocity and acceleration needs (their 99th percentile) above
+//! (1 − margin) of the platform's limits, and on its poses closer than `margin_m` to the stroke
+//! ends. The start simplex is the start point plus
 //! one step per coordinate, with step sizes drawn from a seeded generator, so a seed fixes the
 //! result.
 
@@ -25,7 +26,7 @@ use crate::hexapod::Hexapod;
 use crate::limiting::LimiterParams;
 use crate::pose::{difference_points, Pose};
 use crate::presets::Platform;
-use crate::requirements::{needed_poses, RunSignals};
+use crate::requirements::{needed_poses, quantile_abs, RunSignals};
 use crate::vestibular;
 use crate::washout::{WashoutError, WashoutParams};
 
@@ -226,6 +227,13 @@ pub struct TuneResult {
 /// Number of tuned coordinates.
 pub const DIMENSIONS: usize = 14;
 
+/// The quantile of the unlimited washout's velocity and acceleration needs held to the limits'
+/// margin. Excursion and stroke hold on every sample (a pose outside them is a cue lost for as
+/// long as it lasts); a rare spike of velocity or acceleration, such as a wheel striking a bump,
+/// is the safety limiter's to trim, and holding the washout to it on every sample would leave it
+/// almost no gain.
+pub const RATE_QUANTILE: f64 = 0.99;
+
 /// The washout at log-offsets `x` from `start`.
 pub fn params_at(start: &WashoutParams, x: &[f64]) -> WashoutParams {
     let mut p = *start;
@@ -273,11 +281,14 @@ impl Problem<'_> {
         let mut penalty = 0.0;
         let lim = &platform.limits;
         let keep = 1.0 - self.options.margin;
+        // a NaN need is no need met
+        let excess = |w: f64| if w.is_nan() { f64::INFINITY } else { (w - keep).max(0.0) };
         for run in self.runs {
             let poses = needed_poses(run, *p)?;
             let n = poses.len();
             let mut outside = 0usize;
-            let mut worst = [0.0f64; 18];
+            let mut excursion = [0.0f64; 6];
+            let mut rates: [Vec<f64>; 12] = std::array::from_fn(|_| Vec::with_capacity(n));
             for i in 0..n {
                 outside += !platform.hexapod.is_reachable(&poses[i], self.options.margin_m) as usize;
                 let (before, after, span) = difference_points(i, n, run.dt);
@@ -285,24 +296,21 @@ impl Problem<'_> {
                 for k in 0..6 {
                     let exc =
                         if q[k] >= 0.0 { q[k] / lim.excursion_max[k] } else { q[k] / lim.excursion_min[k] };
-                    let vel = ((qn[k] - qp[k]) / span).abs() / lim.velocity[k];
-                    let acc = if i > 0 && i + 1 < n {
+                    excursion[k] = excursion[k].max(exc);
+                    rates[k].push((qn[k] - qp[k]) / span / lim.velocity[k]);
+                    if i > 0 && i + 1 < n {
                         let a = (qn[k] - 2.0 * q[k] + qp[k]) / (run.dt * run.dt);
-                        if a >= 0.0 {
+                        rates[6 + k].push(if a >= 0.0 {
                             a / lim.acceleration_max[k]
                         } else {
                             a / lim.acceleration_min[k]
-                        }
-                    } else {
-                        0.0
-                    };
-                    worst[k] = worst[k].max(exc);
-                    worst[6 + k] = worst[6 + k].max(vel);
-                    worst[12 + k] = worst[12 + k].max(acc);
+                        });
+                    }
                 }
             }
             penalty += 10.0 * outside as f64 / n.max(1) as f64;
-            penalty += worst.iter().map(|&w| (w - keep).max(0.0)).sum::<f64>();
+            penalty += excursion.iter().map(|&w| excess(w)).sum::<f64>();
+            penalty += rates.iter_mut().map(|r| excess(quantile_abs(r, RATE_QUANTILE))).sum::<f64>();
         }
         Ok((error, 100.0 * penalty))
     }
@@ -386,4 +394,57 @@ pub fn tune(
         });
     }
     Ok(TuneResult { params, start_objective: e0 + p0, objective: e + pen, penalty: pen, iterations })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets;
+
+    const G: f64 = 9.80665;
+
+    /// 20 s at 100 Hz of a gentle 0.5 Hz surge, and pitch rate from `pitch_rate(i)`.
+    fn run(pitch_rate: impl Fn(usize) -> f64) -> RunSignals {
+        let (n, dt) = (2000, 0.01);
+        let surge = (0..n).map(|i| 0.5 * (std::f64::consts::PI * i as f64 * dt).sin()).collect();
+        RunSignals {
+            dt,
+            specific_force: [surge, vec![0.0; n], vec![G; n]],
+            angular_velocity: [vec![0.0; n], (0..n).map(pitch_rate).collect(), vec![0.0; n]],
+        }
+    }
+
+    fn penalty(runs: &[RunSignals]) -> f64 {
+        let platform = presets::default_platform();
+        let problem = Problem {
+            runs,
+            platform: &platform,
+            start: WashoutParams::default(),
+            options: TuneOptions::default(),
+        };
+        problem.parts(&WashoutParams::default()).unwrap().1
+    }
+
+    #[test]
+    fn a_rare_spike_is_the_limiters_and_a_sustained_need_is_the_washouts() {
+        assert_eq!(penalty(&[run(|_| 0.0)]), 0.0);
+        // one sample of 0.8 rad/s: the washout's pitch acceleration need is 0.6·0.8/0.01 = 48 rad/s²
+        // there, five times the limit, on 0.05 % of the samples
+        assert_eq!(penalty(&[run(|i| if i == 1000 { 0.8 } else { 0.0 })]), 0.0);
+        // 0.8 rad/s at 3 Hz throughout: 0.6·0.8·2π·3 ≈ 9 rad/s², above 90 % of the 8.7 rad/s² limit
+        let sustained = penalty(&[run(|i| 0.8 * (2.0 * std::f64::consts::PI * 3.0 * i as f64 * 0.01).sin())]);
+        assert!(sustained > 0.0, "{sustained}");
+    }
+
+    #[test]
+    fn the_tuned_washout_is_never_worse_than_its_start() {
+        let runs = [run(|i| 0.2 * (2.0 * std::f64::consts::PI * 0.3 * i as f64 * 0.01).sin())];
+        let platform = presets::default_platform();
+        let options = TuneOptions { max_iterations: 30, ..TuneOptions::default() };
+        let result = tune(&runs, &platform, WashoutParams::default(), options).unwrap();
+        assert!(result.objective <= result.start_objective, "{result:?}");
+        assert_eq!(result.penalty, 0.0);
+        let again = tune(&runs, &platform, WashoutParams::default(), options).unwrap();
+        assert_eq!(result, again, "a seed fixes the result");
+    }
 }
