@@ -13,7 +13,7 @@ use proptest::prelude::*;
 use proptest::sample::Index;
 use robust::{
     apply, assert_no_files, check_then_out, config, csv_mutation, describe, files_under, mutations,
-    trackride, verdict, Verdict,
+    short_run, trackride, verdict, Verdict,
 };
 
 /// Courses: evenly spaced `s,z`; uneven `s,z_left,z_right` with an extra column, a comment and a
@@ -126,21 +126,7 @@ proptest! {
 /// timeseries.csv and view-meta.json of a short run, written once.
 fn base_run() -> &'static [(PathBuf, Vec<u8>)] {
     static RUN: OnceLock<Vec<(PathBuf, Vec<u8>)>> = OnceLock::new();
-    RUN.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(
-            dir.path().join("s.toml"),
-            "duration = 0.5\noutput_rate = 200\n[vehicle]\npreset = \"mbt\"\n[terrain]\ntype = \"iso8608\"\n\
-             class = \"D\"\nlength = 60\n",
-        )
-        .unwrap();
-        let out = trackride(dir.path(), &["run", "s.toml", "--out", "run", "--quiet"], "base run").unwrap();
-        assert_eq!(out.code, Some(0), "{}", out.stderr);
-        ["timeseries.csv", "view-meta.json"]
-            .iter()
-            .map(|f| (PathBuf::from(f), std::fs::read(dir.path().join("run").join(f)).unwrap()))
-            .collect()
-    })
+    RUN.get_or_init(|| short_run(&["timeseries.csv", "view-meta.json"]))
 }
 
 /// A run folder with the base run's files, its timeseries.csv replaced by `timeseries`.

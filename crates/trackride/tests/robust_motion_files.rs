@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
-use robust::{apply, config, describe, files_under, mutations, toml_mutation, trackride, verdict, Verdict};
+use robust::{
+    apply, config, describe, files_under, mutations, short_run, toml_mutation, trackride, verdict, Verdict,
+};
 
 /// Every key of docs/motion.md's washout file, each table given once.
 const WASHOUT: &str = "gravity = 9.80665\ntranslational_order = \"third\"\n\
@@ -37,18 +39,7 @@ fn platform_file() -> &'static [u8] {
 /// timeseries.csv of a short run over rough ground, written once.
 fn timeseries() -> &'static [u8] {
     static RUN: OnceLock<Vec<u8>> = OnceLock::new();
-    RUN.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(
-            dir.path().join("s.toml"),
-            "duration = 0.5\noutput_rate = 200\n[vehicle]\npreset = \"mbt\"\n[terrain]\ntype = \"iso8608\"\n\
-             class = \"D\"\nlength = 60\n",
-        )
-        .unwrap();
-        let out = trackride(dir.path(), &["run", "s.toml", "--out", "run", "--quiet"], "base run").unwrap();
-        assert_eq!(out.code, Some(0), "{}", out.stderr);
-        std::fs::read(dir.path().join("run/timeseries.csv")).unwrap()
-    })
+    RUN.get_or_init(|| short_run(&["timeseries.csv"]).remove(0).1)
 }
 
 /// A case folder: the run folder `run`, the washout file `w.toml` and the platform file `p.toml`.

@@ -54,6 +54,21 @@ pub fn config(cases: u32) -> Config {
     }
 }
 
+/// The files `names` of a 0.5 s `mbt` run over ISO class D ground at 200 rows a second: a valid
+/// run folder's contents for the suites that mutate a run's outputs or read them.
+pub fn short_run(names: &[&str]) -> Vec<(PathBuf, Vec<u8>)> {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.toml"),
+        "duration = 0.5\noutput_rate = 200\n[vehicle]\npreset = \"mbt\"\n[terrain]\ntype = \"iso8608\"\n\
+         class = \"D\"\nlength = 60\n",
+    )
+    .unwrap();
+    let out = trackride(dir.path(), &["run", "s.toml", "--out", "run", "--quiet"], "base run").unwrap();
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    names.iter().map(|f| (PathBuf::from(f), std::fs::read(dir.path().join("run").join(f)).unwrap())).collect()
+}
+
 /// The repository's root (for `examples/`).
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
