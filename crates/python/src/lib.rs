@@ -6,7 +6,7 @@
 //! carrying the CLI's one-line message. Everything else (loading, checking, stepping, reports) is
 //! the scenario crate's, so Python gets the same numbers as `trackride`.
 
-use std::cell::Cell;
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use numpy::{PyArray1, PyReadonlyArray1};
@@ -231,32 +231,30 @@ type Timeseries = Option<(Vec<String>, Vec<Vec<f64>>)>;
 /// row and the exception is raised in place of its result.
 #[derive(Default)]
 struct Interrupt {
-    raised: Cell<Option<PyErr>>,
-    stopping: Cell<bool>,
+    raised: RefCell<Option<PyErr>>,
 }
 
 impl Interrupt {
     fn check(&self) {
-        if self.stopping.get() {
+        if self.raised.borrow().is_some() {
             return;
         }
         if let Err(raised) = Python::attach(|py| py.check_signals()) {
-            self.raised.set(Some(raised));
-            self.stopping.set(true);
+            *self.raised.borrow_mut() = Some(raised);
         }
     }
 
     fn sink(&self) -> StopOnInterrupt<'_> {
-        StopOnInterrupt(&self.stopping)
+        StopOnInterrupt(self)
     }
 }
 
 /// The sink that ends a run once [`Interrupt::check`] saw a signal handler raise.
-struct StopOnInterrupt<'a>(&'a Cell<bool>);
+struct StopOnInterrupt<'a>(&'a Interrupt);
 
 impl SampleSink for StopOnInterrupt<'_> {
     fn push_row(&mut self, _row: &[f64]) -> std::result::Result<(), String> {
-        if self.0.get() {
+        if self.0.raised.borrow().is_some() {
             Err("interrupted".to_string())
         } else {
             Ok(())
@@ -291,7 +289,7 @@ fn run<'py>(
             let summary = session.run_with_summary(&mut [&mut stop, &mut sink], &mut progress)?;
             Ok((summary, Some((names, sink.columns))))
         })();
-        (result, interrupt.raised.take())
+        (result, interrupt.raised.into_inner())
     });
     if let Some(raised) = interrupted {
         return Err(raised);

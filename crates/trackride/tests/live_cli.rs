@@ -94,6 +94,11 @@ fn finish(child: std::process::Child) -> Output {
     child.wait_with_output().unwrap()
 }
 
+/// Starts `cmd` with stdout and stderr captured, for [`finish`].
+fn spawn_piped(cmd: &mut Command) -> std::process::Child {
+    cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
+}
+
 fn stats(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -103,13 +108,11 @@ fn packets_arrive_at_the_rate_without_gaps_and_within_limits() {
     let dir = tempfile::tempdir().unwrap();
     let (socket, addr) = receiver();
     let stats_path = dir.path().join("stats.json");
-    let child = command()
-        .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--rate", "200"])
-        .args(["--duration", "2.5", "--ramp", "0.5", "--stats", stats_path.to_str().unwrap()])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_piped(
+        command()
+            .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--rate", "200"])
+            .args(["--duration", "2.5", "--ramp", "0.5", "--stats", stats_path.to_str().unwrap()]),
+    );
     let packets = collect(&socket, Duration::from_secs(20));
     let out = finish(child);
     assert_success(&out);
@@ -171,29 +174,27 @@ fn the_watchdog_brakes_and_parks_and_garbage_is_counted() {
     let (socket, addr) = receiver();
     let control_addr = free_port();
     let stats_path = dir.path().join("stats.json");
-    let child = command()
-        .args([
-            "live",
-            scenario(dir.path()).to_str().unwrap(),
-            "--udp-out",
-            &addr,
-            "--control-in",
-            &control_addr,
-        ])
-        .args([
-            "--duration",
-            "3",
-            "--ramp",
-            "0.2",
-            "--watchdog-ms",
-            "150",
-            "--stats",
-            stats_path.to_str().unwrap(),
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_piped(
+        command()
+            .args([
+                "live",
+                scenario(dir.path()).to_str().unwrap(),
+                "--udp-out",
+                &addr,
+                "--control-in",
+                &control_addr,
+            ])
+            .args([
+                "--duration",
+                "3",
+                "--ramp",
+                "0.2",
+                "--watchdog-ms",
+                "150",
+                "--stats",
+                stats_path.to_str().unwrap(),
+            ]),
+    );
     let sender = std::thread::spawn(move || {
         let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
         let drive = Controls { throttle: 0.5, brake: 0.0, steering: 0.2, fire: false };
@@ -245,13 +246,11 @@ fn the_watchdog_brakes_and_parks_and_garbage_is_counted() {
 fn sigterm_parks_the_platform_sends_the_final_packet_and_exits_zero() {
     let dir = tempfile::tempdir().unwrap();
     let (socket, addr) = receiver();
-    let child = command()
-        .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--duration", "60"])
-        .args(["--ramp", "0.2"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_piped(
+        command()
+            .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--duration", "60"])
+            .args(["--ramp", "0.2"]),
+    );
     // Let it run (and the cue move) for about a second, then ask it to stop.
     let mut packets = Vec::new();
     let mut buf = [0u8; 2048];
@@ -317,13 +316,11 @@ fn mpc_cueing_drives_the_platform_within_its_limits() {
     let dir = tempfile::tempdir().unwrap();
     let (socket, addr) = receiver();
     let stats_path = dir.path().join("stats.json");
-    let child = command()
-        .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--cueing", "mpc"])
-        .args(["--duration", "1.5", "--ramp", "0.3", "--quiet", "--stats", stats_path.to_str().unwrap()])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_piped(
+        command()
+            .args(["live", scenario(dir.path()).to_str().unwrap(), "--udp-out", &addr, "--cueing", "mpc"])
+            .args(["--duration", "1.5", "--ramp", "0.3", "--quiet", "--stats", stats_path.to_str().unwrap()]),
+    );
     let packets = collect(&socket, Duration::from_secs(30));
     let out = finish(child);
     assert_success(&out);
@@ -356,13 +353,11 @@ fn the_trigger_fires_per_press_and_a_vehicle_without_a_gun_is_reported_once() {
         let (socket, addr) = receiver();
         let control_addr = free_port();
         let stats_path = dir.path().join("stats.json");
-        let child = command()
-            .args(["live", path.to_str().unwrap(), "--udp-out", &addr, "--control-in", &control_addr])
-            .args(["--duration", "1.2", "--ramp", "0.2", "--stats", stats_path.to_str().unwrap()])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let child = spawn_piped(
+            command()
+                .args(["live", path.to_str().unwrap(), "--udp-out", &addr, "--control-in", &control_addr])
+                .args(["--duration", "1.2", "--ramp", "0.2", "--stats", stats_path.to_str().unwrap()]),
+        );
         // The control socket is bound before the first platform packet goes out.
         let mut buf = [0u8; 2048];
         let started = Instant::now();

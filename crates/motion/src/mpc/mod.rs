@@ -310,11 +310,11 @@ impl MpcCueing {
         // accelerations up to its checkpoint, a leg row those of every axis), each variable its two
         // bound rows, the slack −1 in every state row and in its own sign row. Leaving out the
         // structural zeros keeps the KKT factorisation to the leg rows' dense part.
+        let scales: Vec<f64> = prediction.su.iter().map(|su| su.amax()).collect();
         let moves = |r: usize, c: usize| -> bool {
             let (k, within) = (r / ROWS_PER_CHECKPOINT, r % ROWS_PER_CHECKPOINT);
             let su = &prediction.su[k];
-            let scale = su.amax();
-            let moved = |s: usize| su[(s, c)].abs() > STRUCTURAL_ZERO * scale;
+            let moved = |s: usize| su[(s, c)].abs() > STRUCTURAL_ZERO * scales[k];
             match within {
                 0..=11 => moved(within / 2),
                 12..=23 => moved(6 + (within - 12) / 2),
