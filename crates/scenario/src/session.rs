@@ -88,8 +88,14 @@ impl Session {
     ) -> Result<()> {
         self.fill_row();
         hand_out(recorder.as_deref_mut(), sinks, &self.row)?;
+        // a count down to the next row, not `step % decimation`: a 64-bit division every step
+        let mut until_row = self.timing.decimation;
         for step in 1..=self.timing.steps {
-            let row_due = step % self.timing.decimation == 0;
+            until_row -= 1;
+            let row_due = until_row == 0;
+            if row_due {
+                until_row = self.timing.decimation;
+            }
             self.step_once(row_due)?;
             if row_due {
                 hand_out(recorder.as_deref_mut(), sinks, &self.row)?;
@@ -119,7 +125,7 @@ impl Session {
         self.steps_done = step;
         if fill_row {
             self.ride.fill_row(&mut self.row);
-            if let Some(j) = self.row.iter().position(|v| !v.is_finite()) {
+            if let Some(j) = first_non_finite(&self.row) {
                 return Err(Error::failed(format!(
                     "simulation failed at t = {:.6} s (step {step}): {} is {}; try a smaller dt (now {dt} s)",
                     self.ride.time(),
@@ -218,11 +224,55 @@ impl SampleSink for ColumnRecorder {
     }
 }
 
+/// The index of the first NaN or infinite value. Every row passes this test, so it is written to
+/// run four values to an instruction: `v * 0` is zero for a finite `v` and NaN otherwise, and a
+/// NaN survives any sum; only a failing row is searched value by value.
+fn first_non_finite(values: &[f64]) -> Option<usize> {
+    let mut sums = [0.0; 4];
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (sum, &v) in sums.iter_mut().zip(chunk) {
+            *sum += v * 0.0;
+        }
+    }
+    for (sum, &v) in sums.iter_mut().zip(rest) {
+        *sum += v * 0.0;
+    }
+    let all_finite = sums.iter().all(|&sum| sum == 0.0);
+    if all_finite {
+        None
+    } else {
+        values.iter().position(|v| !v.is_finite())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::path::PathBuf;
 
     use super::*;
+
+    /// The fast test finds what a search value by value finds, wherever the bad value sits (in
+    /// the groups of four or in the remainder) and whatever it is, and passes extreme finite values.
+    #[test]
+    fn the_first_non_finite_value_is_found_wherever_it_is() {
+        for len in [0, 1, 3, 4, 5, 8, 54, 55] {
+            let row: Vec<f64> =
+                (0..len).map(|i| if i % 3 == 0 { f64::MAX } else { -(i as f64) * 1e-310 }).collect();
+            assert_eq!(first_non_finite(&row), None, "len {len}");
+            for at in 0..len {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut with_bad = row.clone();
+                    with_bad[at] = bad;
+                    if at + 1 < len {
+                        with_bad[len - 1] = f64::NAN;
+                    }
+                    assert_eq!(first_non_finite(&with_bad), Some(at), "len {len} at {at} {bad}");
+                }
+            }
+        }
+    }
 
     const BUMP: &str = "duration = 2.0\ndt = 0.001\noutput_rate = 500\n[vehicle]\npreset = \"m113\"\n\
         [terrain]\ntype = \"flat\"\n[[terrain.obstacles]]\ntype = \"half_round\"\nat = 1.0\nradius = 0.15\n\

@@ -1,8 +1,15 @@
 //! The belt's law ([`super::track_belt`]) on the road wheels' lanes, as the stepping loop runs
 //! it: both sides' loops at once. Per road wheel, the span arriving at it from the pulley ahead
-//! (its side's front hull wheel, or the road wheel ahead), four wheels at a time; each side's
-//! last span, on to its rear hull wheel, on its own. Then each arm's ∂L/∂θ from the spans on
-//! either side of its wheel, the tension per side, and the arm torques −T·∂L/∂θ, again lane-wise.
+//! (its side's front hull wheel, or the road wheel ahead), four wheels at a time, and both sides'
+//! last spans, on to their rear hull wheels, in lanes of their own. Then each arm's ∂L/∂θ from the
+//! spans on either side of its wheel, the tension per side, and the arm torques −T·∂L/∂θ, again
+//! lane-wise.
+//!
+//! The last spans come first and in lanes: they are the longest chain of dependent operations
+//! (two square roots and two divisions before the tension can follow), and placed after the
+//! wheels' spans, one side at a time, the processor would start them only once it had issued all
+//! of those. The polygon effect's sags need only the track's travel and are worked out before the
+//! arm pass for the same reason ([`BeltLanes::sags`]).
 //!
 //! The geometry and the law are those of [`BeltSide::stretch`] and [`BeltSide::tension`], which
 //! state them a side at a time and serve the energy, the rest length and the preload; the two
@@ -12,7 +19,7 @@ use numerics::lanes::{LaneMask, Lanes, LANES};
 use numerics::trig::{angle_of_half_tangent, HALF_ANGLE_SERIES_LIMIT};
 
 use super::road_wheels::{ArmPass, Arms};
-use super::track_belt::{tangent, BeltLoad, BeltSide};
+use super::track_belt::{BeltLoad, BeltSide};
 use crate::params::MAX_WHEELS;
 
 /// Both sides' belts in the road wheels' lane layout (left track front to rear, then right).
@@ -141,31 +148,20 @@ impl BeltLanes {
         token: V::Token,
         arms: &Arms,
         arm: &mut ArmPass,
-        s: f64,
+        sags: &Sags,
         v: f64,
         pass: &mut BeltPass,
     ) -> [BeltLoad; 2] {
-        // the polygon effect: where each side's end spans leave its hull wheels (one phase for
-        // tracks of one pitch)
-        let mut sags = [[(0.0, 0.0); 2]; 2];
-        if let Some(p) = &self.sides[0].polygon {
-            let wave = p.wave(s);
-            sags[0] = p.departure_sag_at(wave);
-            if let Some(q) = &self.sides[1].polygon {
-                sags[1] = q.departure_sag_at(if q.same_pitch(p) { wave } else { q.wave(s) });
-            }
-        } else if let Some(q) = &self.sides[1].polygon {
-            sags[1] = q.departure_sag(s);
-        }
+        let sags = &sags.0;
+        let leaving = self.last_spans::<V>(token, arm, sags);
         pass.ahead_radius = self.ahead_radius;
-        for (&first, sag) in self.first_of.iter().zip(&sags) {
+        for (&first, sag) in self.first_of.iter().zip(sags) {
             pass.ahead_radius[first] -= sag[0].0;
         }
 
         let groups = self.count.div_ceil(LANES);
         let zero = V::splat(token, 0.0);
         let half = V::splat(token, 0.5);
-        let limit = V::splat(token, HALF_ANGLE_SERIES_LIMIT);
         let mut stretch = [zero; 2];
         for g in 0..groups {
             let at = g * LANES;
@@ -184,48 +180,30 @@ impl BeltLanes {
                 distance - ld(&self.design_length)
             } else {
                 let (ra, rb) = (V::load(token, &pass.ahead_radius, at), ld(&self.radius));
-                // the outer common tangent, as `tangent` has it
-                let sin = (rb - ra) * inv;
-                let cos = (-(sin * sin) + 1.0).sqrt();
-                let (tx, tz) = (cos * ux - sin * uz, sin * ux + cos * uz);
-                tx.store(&mut pass.direction_x, at);
-                tz.store(&mut pass.direction_z, at);
-                // its turn from the design direction
-                let (d0x, d0z) = (ld(&self.design_x), ld(&self.design_z));
-                let (cross, dot) = (d0x * tz - d0z * tx, d0x * tx + d0z * tz);
-                let t = cross / (dot + 1.0);
-                let mut turn = angle_of_half_tangent(t);
-                if !t.abs().le(limit).all() {
-                    let (mut a, c, d) = (turn.to_array(), cross.to_array(), dot.to_array());
-                    for k in 0..LANES {
-                        a[k] = numerics::trig::angle_of_unit(d[k], c[k]);
-                    }
-                    turn = V::from_array(token, a);
-                }
-                turn.store(&mut pass.turn, at);
-                distance * cos - ld(&self.design_length) + (rb - ra) * turn
+                let span = Span::between(
+                    token,
+                    (ux, uz),
+                    distance,
+                    inv,
+                    ra,
+                    rb,
+                    (ld(&self.design_x), ld(&self.design_z)),
+                );
+                span.direction.0.store(&mut pass.direction_x, at);
+                span.direction.1.store(&mut pass.direction_z, at);
+                span.turn.store(&mut pass.turn, at);
+                span.piece(ld(&self.design_length))
             };
             stretch[0] += ld(&self.left).ge(half).select(piece, zero);
             stretch[1] += ld(&self.right).ge(half).select(piece, zero);
         }
         let stretch = stretch.map(|lanes| lanes.to_array().iter().sum::<f64>());
 
-        // each side's last span, to its rear hull wheel
-        let mut leaving = [((0.0, 0.0), 0.0); 2];
         let mut loads = [BeltLoad::default(); 2];
         let mut per_sag = [[0.0; 2]; 2];
         for k in 0..2 {
-            let side = &self.sides[k];
-            let (last, n) = (self.last_of[k], side.wheels);
-            let c = (arm.centre_x[last + 1], arm.centre_z[last + 1]);
-            let (r_last, r_rear) = (side.radius[n], side.radius[n + 1] - sags[k][1].0);
-            let (t, length) = tangent(c, r_last, side.rear, r_rear);
-            let d0 = side.design_direction[n];
-            let turn = numerics::trig::angle_of_unit(d0.0 * t.0 + d0.1 * t.1, d0.0 * t.1 - d0.1 * t.0);
-            leaving[k] = (t, turn);
-            loads[k].stretch =
-                stretch[k] + (length - side.design_length[n] + (r_rear - r_last) * turn) - side.rest_offset;
-            per_sag[k] = [pass.turn[self.first_of[k]], -turn];
+            loads[k].stretch = stretch[k] + leaving[k].piece - self.sides[k].rest_offset;
+            per_sag[k] = [pass.turn[self.first_of[k]], -leaving[k].turn];
         }
 
         // ∂L/∂θ per arm, and the loops' rates
@@ -235,8 +213,10 @@ impl BeltLanes {
             let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
             let left = ld(&self.left).ge(half);
             let last = ld(&self.last).ge(half);
-            let rear_x = left.select(V::splat(token, leaving[0].0 .0), V::splat(token, leaving[1].0 .0));
-            let rear_z = left.select(V::splat(token, leaving[0].0 .1), V::splat(token, leaving[1].0 .1));
+            let rear_x =
+                left.select(V::splat(token, leaving[0].direction.0), V::splat(token, leaving[1].direction.0));
+            let rear_z =
+                left.select(V::splat(token, leaving[0].direction.1), V::splat(token, leaving[1].direction.1));
             let out_x = last.select(rear_x, V::load(token, &pass.direction_x, at + 1));
             let out_z = last.select(rear_z, V::load(token, &pass.direction_z, at + 1));
             let gx = V::load(token, &pass.direction_x, at) - out_x;
@@ -265,6 +245,108 @@ impl BeltLanes {
             (ld(&arm.on_wheel) - t * ld(&pass.gradient) * ld(&arm.dtheta_dz)).store(&mut arm.on_wheel, at);
         }
         loads
+    }
+
+    /// The polygon effect's sags where each side's end spans leave its hull wheels, with the
+    /// track moved `s` (m) round (one phase for tracks of one pitch): what [`Self::load`] takes.
+    #[inline(always)]
+    pub fn sags(&self, s: f64) -> Sags {
+        let mut sags = [[(0.0, 0.0); 2]; 2];
+        if let Some(p) = &self.sides[0].polygon {
+            let wave = p.wave(s);
+            sags[0] = p.departure_sag_at(wave);
+            if let Some(q) = &self.sides[1].polygon {
+                sags[1] = q.departure_sag_at(if q.same_pitch(p) { wave } else { q.wave(s) });
+            }
+        } else if let Some(q) = &self.sides[1].polygon {
+            sags[1] = q.departure_sag(s);
+        }
+        Sags(sags)
+    }
+
+    /// Each side's last span, from its last road wheel to its rear hull wheel (radius less the
+    /// polygon's sag there), both sides in lanes 0 and 1 (lanes 2 and 3 repeat them).
+    #[inline(always)]
+    fn last_spans<V: Lanes>(
+        &self,
+        token: V::Token,
+        arm: &ArmPass,
+        sags: &[[(f64, f64); 2]; 2],
+    ) -> [LastSpan; 2] {
+        let per_side = |f: &dyn Fn(usize) -> f64| V::from_array(token, [f(0), f(1), f(0), f(1)]);
+        let wheels = |k: usize| self.sides[k].wheels;
+        let (ax, az) = (
+            per_side(&|k| arm.centre_x[self.last_of[k] + 1]),
+            per_side(&|k| arm.centre_z[self.last_of[k] + 1]),
+        );
+        let (bx, bz) = (per_side(&|k| self.sides[k].rear.0), per_side(&|k| self.sides[k].rear.1));
+        let ra = per_side(&|k| self.sides[k].radius[wheels(k)]);
+        let rb = per_side(&|k| self.sides[k].radius[wheels(k) + 1] - sags[k][1].0);
+        let design = (
+            per_side(&|k| self.sides[k].design_direction[wheels(k)].0),
+            per_side(&|k| self.sides[k].design_direction[wheels(k)].1),
+        );
+        let (dx, dz) = (bx - ax, bz - az);
+        let distance = (dx * dx + dz * dz).sqrt();
+        let inv = distance.recip();
+        let span = Span::between(token, (dx * inv, dz * inv), distance, inv, ra, rb, design);
+        let piece = span.piece(per_side(&|k| self.sides[k].design_length[wheels(k)])).to_array();
+        let (tx, tz, turn) = (span.direction.0.to_array(), span.direction.1.to_array(), span.turn.to_array());
+        std::array::from_fn(|k| LastSpan { direction: (tx[k], tz[k]), turn: turn[k], piece: piece[k] })
+    }
+}
+
+/// The polygon effect's sags per side, at the hull wheel the end span leaves from (front, rear):
+/// m, how far the span's departure drops, and 1, its rate along the track ([`BeltLanes::sags`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sags([[(f64, f64); 2]; 2]);
+
+/// A side's last span: its unit direction (hull x, z), its turn from the design direction (rad),
+/// and its share of the loop's stretch (m).
+#[derive(Debug, Clone, Copy)]
+struct LastSpan {
+    direction: (f64, f64),
+    turn: f64,
+    piece: f64,
+}
+
+/// A span between pulleys of radii `ra` (ahead) and `rb`, lane-wise: the outer common tangent, as
+/// `track_belt::tangent` has it, and its turn from the design direction.
+struct Span<V> {
+    direction: (V, V),
+    turn: V,
+    /// |centre line|·cos of the tangent's angle to it, the rb − ra it takes up.
+    length: V,
+    radius_change: V,
+}
+
+impl<V: Lanes> Span<V> {
+    /// From the unit centre line `u` (length `distance`, `inv` its inverse) and the design
+    /// direction `design`.
+    #[inline(always)]
+    fn between(token: V::Token, (ux, uz): (V, V), distance: V, inv: V, ra: V, rb: V, design: (V, V)) -> Self {
+        let sin = (rb - ra) * inv;
+        let cos = (-(sin * sin) + 1.0).sqrt();
+        let (tx, tz) = (cos * ux - sin * uz, sin * ux + cos * uz);
+        let (d0x, d0z) = design;
+        let (cross, dot) = (d0x * tz - d0z * tx, d0x * tx + d0z * tz);
+        let t = cross / (dot + 1.0);
+        let mut turn = angle_of_half_tangent(t);
+        if !t.abs().le(V::splat(token, HALF_ANGLE_SERIES_LIMIT)).all() {
+            let (mut a, c, d) = (turn.to_array(), cross.to_array(), dot.to_array());
+            for k in 0..LANES {
+                a[k] = numerics::trig::angle_of_unit(d[k], c[k]);
+            }
+            turn = V::from_array(token, a);
+        }
+        Span { direction: (tx, tz), turn, length: distance * cos, radius_change: rb - ra }
+    }
+
+    /// The span's share of the loop's stretch: its length less the design's, and the wrap's
+    /// (rb − ra)·turn.
+    #[inline(always)]
+    fn piece(&self, design_length: V) -> V {
+        self.length - design_length + self.radius_change * self.turn
     }
 }
 
@@ -323,14 +405,28 @@ mod tests {
                 }
                 let (s, v) = (0.037 * trial as f64, 4.0);
                 let mut lanes_arm = arm;
-                let loads = lanes.load::<F64x4>((), &arms, &mut lanes_arm, s, v, &mut BeltPass::default());
+                let loads = lanes.load::<F64x4>(
+                    (),
+                    &arms,
+                    &mut lanes_arm,
+                    &lanes.sags(s),
+                    v,
+                    &mut BeltPass::default(),
+                );
                 let on_lanes = lanes_arm.on_wheel;
                 // the instruction sets give the same bits
                 #[cfg(target_arch = "x86_64")]
                 {
                     use numerics::lanes::{Avx, Avx4, Sse2x2};
                     let mut sse_arm = arm;
-                    let sse = lanes.load::<Sse2x2>((), &arms, &mut sse_arm, s, v, &mut BeltPass::default());
+                    let sse = lanes.load::<Sse2x2>(
+                        (),
+                        &arms,
+                        &mut sse_arm,
+                        &lanes.sags(s),
+                        v,
+                        &mut BeltPass::default(),
+                    );
                     assert_eq!((sse, sse_arm.on_wheel), (loads, on_lanes));
                     if let Some(token) = Avx::detect() {
                         let mut avx_arm = arm;
@@ -347,7 +443,7 @@ mod tests {
                         s: f64,
                         v: f64,
                     ) -> [BeltLoad; 2] {
-                        lanes.load::<Avx4>(token, arms, arm, s, v, &mut BeltPass::default())
+                        lanes.load::<Avx4>(token, arms, arm, &lanes.sags(s), v, &mut BeltPass::default())
                     }
                 }
                 let mut on_scalar = arm.on_wheel;

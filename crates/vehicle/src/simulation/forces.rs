@@ -48,9 +48,10 @@ impl Model {
     ) -> ([f64; 3], ContactSums<f64>) {
         let rw = &self.road_wheels;
         let pass = &mut out.wheel_pass;
+        // first: it needs only the track's travel, and the belt waits for it
+        let sags = self.belts.sags(hull.s);
         let checks = rw.arm_pass::<V>(token, hull, &st.wheel_z, &st.wheel_vz, arms, pass);
         out.arms_within_swing_limit = checks.within_swing_limit;
-        out.belt = self.belts.load::<V>(token, arms, pass, hull.s, hull.v_fwd, &mut out.belt_pass);
         if checks.on_grids {
             // every wheel on its envelope's cells, its cell found in the lanes
             rw.envelope_pass::<V>(token, &self.envelopes, pass, &mut out.ground_z, &mut out.ground_slope);
@@ -60,6 +61,9 @@ impl Model {
                 (*z, *slope) = self.wheel_ground(i, s);
             }
         }
+        // after the envelope look-ups, which do not need it: their loads wait on memory while the
+        // belt's square roots and divisions run
+        out.belt = self.belts.load::<V>(token, arms, pass, &sags, hull.v_fwd, &mut out.belt_pass);
         rw.contact_pass::<V>(
             token,
             hull,
