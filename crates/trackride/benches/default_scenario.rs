@@ -28,12 +28,18 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// ns this thread has run on a CPU (Linux schedstat), so other load on the machine does not
-/// distort the per-core figure; `None` elsewhere.
-fn thread_cpu_ns() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
+/// s this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), so other load on the machine does
+/// not distort the per-core figure. Not `/proc/thread-self/schedstat`: its run time is brought up
+/// to date only at the scheduler's ticks, and a 30 ms run read from it is up to 4 ms short.
+fn thread_cpu_seconds() -> Option<f64> {
+    let mut now = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: `now` is a valid timespec for the call to fill
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
+    (status == 0).then(|| now.tv_sec as f64 + now.tv_nsec as f64 * 1e-9)
 }
+
+/// Runs of the default scenario timed for the real-time factor: their best and their median.
+const TIMED_RUNS: usize = 11;
 
 /// A sink that looks at every row and keeps nothing: the run's stepping without its files.
 struct Discard;
@@ -54,37 +60,52 @@ fn bench(c: &mut Criterion) {
     let loaded = Loaded::builtin().expect("built-in scenario");
     let timing = loaded.scenario.timing();
 
-    // the default scenario once, timed on the thread's CPU clock
-    let mut session = Session::new(loaded.clone()).expect("built-in scenario builds");
-    let cpu_start = thread_cpu_ns();
-    let start = Instant::now();
-    drive(&mut session);
-    let wall = start.elapsed().as_secs_f64();
+    // the default scenario from fresh sessions, each run timed on the thread's CPU clock
     let simulated = timing.steps as f64 * loaded.scenario.dt;
-    let cpu = match (cpu_start, thread_cpu_ns()) {
-        (Some(a), Some(b)) => (b - a) * 1e-9,
-        _ => wall,
+    let mut cpu = Vec::with_capacity(TIMED_RUNS);
+    let mut wall = Vec::with_capacity(TIMED_RUNS);
+    for _ in 0..TIMED_RUNS {
+        let mut session = Session::new(loaded.clone()).expect("built-in scenario builds");
+        let cpu_start = thread_cpu_seconds();
+        let start = Instant::now();
+        drive(&mut session);
+        let elapsed = start.elapsed().as_secs_f64();
+        wall.push(elapsed);
+        cpu.push(match (cpu_start, thread_cpu_seconds()) {
+            (Some(a), Some(b)) => b - a,
+            _ => elapsed,
+        });
+    }
+    let best_and_median = |times: &mut Vec<f64>| {
+        times.sort_by(f64::total_cmp);
+        (times[0], times[times.len() / 2])
     };
+    let (cpu_best, cpu_median) = best_and_median(&mut cpu);
+    let (_, wall_median) = best_and_median(&mut wall);
+    let per_step = |seconds: f64| seconds / timing.steps as f64 * 1e6;
     println!(
-        "default scenario ({simulated} s simulated): {:.3} µs per step on CPU, real-time factor {:.0}x \
-         per core (target >= 2000x); {:.0}x by the wall clock",
-        cpu / timing.steps as f64 * 1e6,
-        simulated / cpu,
-        simulated / wall
+        "default scenario ({simulated} s simulated, {TIMED_RUNS} runs): {:.3} µs per step on CPU at best, \
+         {:.3} median; real-time factor {:.0}x per core at best, {:.0}x median (target >= 2000x); \
+         {:.0}x median by the wall clock",
+        per_step(cpu_best),
+        per_step(cpu_median),
+        simulated / cpu_best,
+        simulated / cpu_median,
+        simulated / wall_median
     );
 
     // flat memory: the same scenario stretched to an hour allocates nothing while stepping
     let mut hour = loaded.clone();
     hour.scenario.duration = 3600.0;
     let mut session = Session::new(hour).expect("one-hour scenario builds");
-    let cpu_start = thread_cpu_ns();
+    let cpu_start = thread_cpu_seconds();
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     drive(&mut session);
     let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
-    if let (Some(a), Some(b)) = (cpu_start, thread_cpu_ns()) {
+    if let (Some(a), Some(b)) = (cpu_start, thread_cpu_seconds()) {
         println!(
             "one simulated hour: {:.0}x real time per core, allocations while stepping: {allocated}",
-            3600.0 / ((b - a) * 1e-9)
+            3600.0 / (b - a)
         );
     }
     assert_eq!(allocated, 0, "stepping allocated");
