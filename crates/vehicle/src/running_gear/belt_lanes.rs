@@ -1,15 +1,15 @@
 //! The belt's law ([`super::track_belt`]) on the road wheels' lanes, as the stepping loop runs
-//! it: both sides' loops at once. Per road wheel, the span arriving at it from the pulley ahead
-//! (its side's front hull wheel, or the road wheel ahead), four wheels at a time, and both sides'
-//! last spans, on to their rear hull wheels, in lanes of their own. Then each arm's ∂L/∂θ from the
-//! spans on either side of its wheel, the tension per side, and the arm torques −T·∂L/∂θ, again
-//! lane-wise.
+//! it: both sides' loops at once. The end spans, from each side's front hull wheel to its first
+//! road wheel and from its last road wheel to its rear hull wheel, four in one lane group; then per
+//! road wheel, the span arriving at it from the road wheel ahead, four wheels at a time. Then each
+//! arm's ∂L/∂θ from the spans on either side of its wheel, the tension per side, and the arm
+//! torques −T·∂L/∂θ, again lane-wise.
 //!
-//! The last spans come first and in lanes: they are the longest chain of dependent operations
-//! (two square roots and two divisions before the tension can follow), and placed after the
-//! wheels' spans, one side at a time, the processor would start them only once it had issued all
-//! of those. The polygon effect's sags need only the track's travel and are worked out before the
-//! arm pass for the same reason ([`BeltLanes::sags`]).
+//! The end spans run between pulleys of different radii: their common tangent and its turn take
+//! two square roots and two divisions, the longest chain of dependent operations before the
+//! tension. In a group of their own they are computed once and first, and the spans between road
+//! wheels, of one radius on most tracks, need only their centre line. The polygon effect's sags
+//! need only the track's travel and are worked out before the arm pass ([`BeltLanes::sags`]).
 //!
 //! The geometry and the law are those of [`BeltSide::stretch`] and [`BeltSide::tension`], which
 //! state them a side at a time and serve the energy, the rest length and the preload; the two
@@ -34,6 +34,9 @@ pub(crate) struct BeltLanes {
     /// 1 where the wheel is its side's first (its span arrives from the front hull wheel), else 0;
     /// past the last wheel 1, with a harmless span there (see [`Self::new`]).
     first: [f64; MAX_WHEELS],
+    /// 1 for a wheel of the left (right) track whose arriving span comes from a road wheel.
+    left_interior: [f64; MAX_WHEELS],
+    right_interior: [f64; MAX_WHEELS],
     /// 1 where the wheel is its side's last (its leaving span goes to the rear hull wheel).
     last: [f64; MAX_WHEELS],
     /// m, hull x and z (relative to the COM) of the side's front hull wheel, per lane.
@@ -50,10 +53,10 @@ pub(crate) struct BeltLanes {
     /// Per side, its first and last road wheel's lane.
     first_of: [usize; 2],
     last_of: [usize; 2],
-    /// Per lane group, whether every span arriving in it runs between pulleys of one radius
-    /// (no side's first span, no change of radius, padding aside): there the common tangent is
-    /// the line of centres and the wrap's turn adds (r_b − r_a)·turn = 0 to the length, so
-    /// neither is computed.
+    /// Per lane group, whether every span arriving in it from a road wheel runs between pulleys of
+    /// one radius (the end spans and padding aside): there the common tangent is the line of
+    /// centres and the wrap's turn adds (r_b − r_a)·turn = 0 to the length, so neither is
+    /// computed.
     equal_radii: [bool; MAX_WHEELS / LANES],
 }
 
@@ -61,7 +64,6 @@ pub(crate) struct BeltLanes {
 /// stack; every entry read is written first).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BeltPass {
-    ahead_radius: [f64; MAX_WHEELS],
     /// The arriving span's unit direction per wheel, one lane group longer, so that the lanes
     /// loaded one on give each wheel its leaving span.
     direction_x: [f64; MAX_WHEELS + LANES],
@@ -73,7 +75,6 @@ pub(crate) struct BeltPass {
 impl Default for BeltPass {
     fn default() -> Self {
         BeltPass {
-            ahead_radius: [0.0; MAX_WHEELS],
             direction_x: [0.0; MAX_WHEELS + LANES],
             direction_z: [0.0; MAX_WHEELS + LANES],
             turn: [0.0; MAX_WHEELS],
@@ -96,6 +97,8 @@ impl BeltLanes {
             // past the last wheel: a span from (1, 0) to the padding lanes' centre (0, 0), of
             // radius 0 and along its design direction, so every lane stays finite
             first: [1.0; MAX_WHEELS],
+            left_interior: zeros,
+            right_interior: zeros,
             last: zeros,
             front_x: [1.0; MAX_WHEELS],
             front_z: zeros,
@@ -118,10 +121,14 @@ impl BeltLanes {
             lanes.last_of[k] = first + n - 1;
             for j in 0..n {
                 let i = first + j;
-                if k == 0 {
-                    lanes.left[i] = 1.0;
+                let (side_lanes, interior_lanes) = if k == 0 {
+                    (&mut lanes.left, &mut lanes.left_interior)
                 } else {
-                    lanes.right[i] = 1.0;
+                    (&mut lanes.right, &mut lanes.right_interior)
+                };
+                side_lanes[i] = 1.0;
+                if j > 0 {
+                    interior_lanes[i] = 1.0;
                 }
                 lanes.first[i] = if j == 0 { 1.0 } else { 0.0 };
                 lanes.last[i] = if j == n - 1 { 1.0 } else { 0.0 };
@@ -131,7 +138,7 @@ impl BeltLanes {
                 lanes.arm[i] = side.arm[j];
                 (lanes.design_x[i], lanes.design_z[i]) = side.design_direction[j];
                 lanes.design_length[i] = side.design_length[j];
-                if j == 0 || lanes.ahead_radius[i] != lanes.radius[i] {
+                if j > 0 && lanes.ahead_radius[i] != lanes.radius[i] {
                     lanes.equal_radii[i / LANES] = false;
                 }
             }
@@ -153,11 +160,8 @@ impl BeltLanes {
         pass: &mut BeltPass,
     ) -> [BeltLoad; 2] {
         let sags = &sags.0;
-        let leaving = self.last_spans::<V>(token, arm, sags);
-        pass.ahead_radius = self.ahead_radius;
-        for (&first, sag) in self.first_of.iter().zip(sags) {
-            pass.ahead_radius[first] -= sag[0].0;
-        }
+        // the left and right first spans, then the left and right last spans
+        let ends = self.end_spans::<V>(token, arm, sags);
 
         let groups = self.count.div_ceil(LANES);
         let zero = V::splat(token, 0.0);
@@ -174,12 +178,13 @@ impl BeltLanes {
             let distance = (dx * dx + dz * dz).sqrt();
             let inv = distance.recip();
             let (ux, uz) = (dx * inv, dz * inv);
+            // a first wheel's lane: a span from the front hull wheel, finite and unused
             let piece = if self.equal_radii[g] {
                 ux.store(&mut pass.direction_x, at);
                 uz.store(&mut pass.direction_z, at);
                 distance - ld(&self.design_length)
             } else {
-                let (ra, rb) = (V::load(token, &pass.ahead_radius, at), ld(&self.radius));
+                let (ra, rb) = (ld(&self.ahead_radius), ld(&self.radius));
                 let span = Span::between(
                     token,
                     (ux, uz),
@@ -194,16 +199,16 @@ impl BeltLanes {
                 span.turn.store(&mut pass.turn, at);
                 span.piece(ld(&self.design_length))
             };
-            stretch[0] += ld(&self.left).ge(half).select(piece, zero);
-            stretch[1] += ld(&self.right).ge(half).select(piece, zero);
+            stretch[0] += ld(&self.left_interior).ge(half).select(piece, zero);
+            stretch[1] += ld(&self.right_interior).ge(half).select(piece, zero);
         }
         let stretch = stretch.map(|lanes| lanes.to_array().iter().sum::<f64>());
 
         let mut loads = [BeltLoad::default(); 2];
         let mut per_sag = [[0.0; 2]; 2];
         for k in 0..2 {
-            loads[k].stretch = stretch[k] + leaving[k].piece - self.sides[k].rest_offset;
-            per_sag[k] = [pass.turn[self.first_of[k]], -leaving[k].turn];
+            loads[k].stretch = stretch[k] + ends[k].piece + ends[2 + k].piece - self.sides[k].rest_offset;
+            per_sag[k] = [ends[k].turn, -ends[2 + k].turn];
         }
 
         // ∂L/∂θ per arm, and the loops' rates
@@ -213,14 +218,26 @@ impl BeltLanes {
             let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
             let left = ld(&self.left).ge(half);
             let last = ld(&self.last).ge(half);
-            let rear_x =
-                left.select(V::splat(token, leaving[0].direction.0), V::splat(token, leaving[1].direction.0));
-            let rear_z =
-                left.select(V::splat(token, leaving[0].direction.1), V::splat(token, leaving[1].direction.1));
+            let per_side = |left_value: f64, right_value: f64| {
+                left.select(V::splat(token, left_value), V::splat(token, right_value))
+            };
+            let rear_x = per_side(ends[2].direction.0, ends[3].direction.0);
+            let rear_z = per_side(ends[2].direction.1, ends[3].direction.1);
             let out_x = last.select(rear_x, V::load(token, &pass.direction_x, at + 1));
             let out_z = last.select(rear_z, V::load(token, &pass.direction_z, at + 1));
-            let gx = V::load(token, &pass.direction_x, at) - out_x;
-            let gz = V::load(token, &pass.direction_z, at) - out_z;
+            // a side's first wheel arrives on its end span (past the last wheel: a finite
+            // direction, on an arm of length 0)
+            let first = ld(&self.first).ge(half);
+            let in_x = first.select(
+                per_side(ends[0].direction.0, ends[1].direction.0),
+                V::load(token, &pass.direction_x, at),
+            );
+            let in_z = first.select(
+                per_side(ends[0].direction.1, ends[1].direction.1),
+                V::load(token, &pass.direction_z, at),
+            );
+            let gx = in_x - out_x;
+            let gz = in_z - out_z;
             // ∂c/∂θ = ℓ(sin θ, −cos θ); ∂L/∂c = t_in − t_out
             let gradient = ld(&self.arm) * (gx * ld(&arms.sin) - gz * ld(&arms.cos));
             gradient.store(&mut pass.gradient, at);
@@ -264,35 +281,43 @@ impl BeltLanes {
         Sags(sags)
     }
 
-    /// Each side's last span, from its last road wheel to its rear hull wheel (radius less the
-    /// polygon's sag there), both sides in lanes 0 and 1 (lanes 2 and 3 repeat them).
+    /// The end spans: each side's first, from its front hull wheel (radius less the polygon's sag
+    /// there) to its first road wheel, and its last, from its last road wheel to its rear hull
+    /// wheel (radius less the sag there), in lanes [left first, right first, left last, right
+    /// last].
     #[inline(always)]
-    fn last_spans<V: Lanes>(
+    fn end_spans<V: Lanes>(
         &self,
         token: V::Token,
         arm: &ArmPass,
         sags: &[[(f64, f64); 2]; 2],
-    ) -> [LastSpan; 2] {
-        let per_side = |f: &dyn Fn(usize) -> f64| V::from_array(token, [f(0), f(1), f(0), f(1)]);
-        let wheels = |k: usize| self.sides[k].wheels;
-        let (ax, az) = (
-            per_side(&|k| arm.centre_x[self.last_of[k] + 1]),
-            per_side(&|k| arm.centre_z[self.last_of[k] + 1]),
-        );
-        let (bx, bz) = (per_side(&|k| self.sides[k].rear.0), per_side(&|k| self.sides[k].rear.1));
-        let ra = per_side(&|k| self.sides[k].radius[wheels(k)]);
-        let rb = per_side(&|k| self.sides[k].radius[wheels(k) + 1] - sags[k][1].0);
+    ) -> [EndSpan; 4] {
+        // a value per lane from its side k's first span and its last
+        let lanes = |first: &dyn Fn(usize) -> f64, last: &dyn Fn(usize) -> f64| {
+            V::from_array(token, [first(0), first(1), last(0), last(1)])
+        };
+        let side = |k: usize| &self.sides[k];
+        let n = |k: usize| self.sides[k].wheels;
+        // the arm pass keeps wheel i's centre at index i + 1
+        let (first, last) = (|k: usize| self.first_of[k] + 1, |k: usize| self.last_of[k] + 1);
+        let ax = lanes(&|k| side(k).front.0, &|k| arm.centre_x[last(k)]);
+        let az = lanes(&|k| side(k).front.1, &|k| arm.centre_z[last(k)]);
+        let bx = lanes(&|k| arm.centre_x[first(k)], &|k| side(k).rear.0);
+        let bz = lanes(&|k| arm.centre_z[first(k)], &|k| side(k).rear.1);
+        let ra = lanes(&|k| side(k).radius[0] - sags[k][0].0, &|k| side(k).radius[n(k)]);
+        let rb = lanes(&|k| side(k).radius[1], &|k| side(k).radius[n(k) + 1] - sags[k][1].0);
         let design = (
-            per_side(&|k| self.sides[k].design_direction[wheels(k)].0),
-            per_side(&|k| self.sides[k].design_direction[wheels(k)].1),
+            lanes(&|k| side(k).design_direction[0].0, &|k| side(k).design_direction[n(k)].0),
+            lanes(&|k| side(k).design_direction[0].1, &|k| side(k).design_direction[n(k)].1),
         );
+        let design_length = lanes(&|k| side(k).design_length[0], &|k| side(k).design_length[n(k)]);
         let (dx, dz) = (bx - ax, bz - az);
         let distance = (dx * dx + dz * dz).sqrt();
         let inv = distance.recip();
         let span = Span::between(token, (dx * inv, dz * inv), distance, inv, ra, rb, design);
-        let piece = span.piece(per_side(&|k| self.sides[k].design_length[wheels(k)])).to_array();
+        let piece = span.piece(design_length).to_array();
         let (tx, tz, turn) = (span.direction.0.to_array(), span.direction.1.to_array(), span.turn.to_array());
-        std::array::from_fn(|k| LastSpan { direction: (tx[k], tz[k]), turn: turn[k], piece: piece[k] })
+        std::array::from_fn(|k| EndSpan { direction: (tx[k], tz[k]), turn: turn[k], piece: piece[k] })
     }
 }
 
@@ -301,10 +326,10 @@ impl BeltLanes {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sags([[(f64, f64); 2]; 2]);
 
-/// A side's last span: its unit direction (hull x, z), its turn from the design direction (rad),
-/// and its share of the loop's stretch (m).
+/// An end span: its unit direction (hull x, z), its turn from the design direction (rad), and its
+/// share of the loop's stretch (m).
 #[derive(Debug, Clone, Copy)]
-struct LastSpan {
+struct EndSpan {
     direction: (f64, f64),
     turn: f64,
     piece: f64,
@@ -359,14 +384,18 @@ mod tests {
 
     /// A side of `n` road wheels (the m113's layout, radii differing from the hull wheels') from
     /// model wheel `first_wheel`, with the polygon effect on.
-    fn side(first_wheel: usize, n: usize) -> BeltSide {
+    fn side(first_wheel: usize, n: usize, radius_step: f64) -> BeltSide {
         let geometry = BeltGeometry {
             first_wheel,
             front: (0.0, 0.0),
             front_radius: 0.28,
             rear: (-0.7 * n as f64 - 0.6, -0.12),
             rear_radius: 0.285,
-            road_wheels: (0..n).map(|i| ((-0.655 - 0.667 * i as f64, -0.215), 0.3185, 0.35, 0.335)).collect(),
+            road_wheels: (0..n)
+                .map(|i| {
+                    ((-0.655 - 0.667 * i as f64, -0.215), 0.3185, 0.35, 0.335 - radius_step * (i % 2) as f64)
+                })
+                .collect(),
         };
         let mut belt = BeltSide::new(&geometry, true, (2e4, 1e6, 3e3, (-1.0, 0.0)), 1e8);
         belt.rest_offset = 0.004;
@@ -377,11 +406,13 @@ mod tests {
     /// Both sides on the lanes against [`BeltSide::load`] a side at a time: the same tension,
     /// stretch and pull along the path, and the same force on every wheel, to rounding (the
     /// lanes sum in another order), over arm angles and rates spread round the design, on sides
-    /// of 5 + 5 and 6 + 7 wheels (lane groups shared by both sides).
+    /// of 5 + 5 and 6 + 7 wheels (lane groups shared by both sides), and on road wheels of
+    /// alternating radii (spans between them need the common tangent).
     #[test]
     fn lanes_agree_with_the_scalar_belt() {
-        for (nl, nr) in [(5, 5), (6, 7)] {
-            let lanes = BeltLanes::new([side(0, nl), side(nl, nr)]);
+        for (nl, nr, radius_step) in [(5, 5, 0.0), (6, 7, 0.0), (5, 5, 0.02)] {
+            let lanes = BeltLanes::new([side(0, nl, radius_step), side(nl, nr, radius_step)]);
+            assert_eq!(lanes.equal_radii.iter().all(|&equal| equal), radius_step == 0.0);
             let count = nl + nr;
             for trial in 0..50 {
                 let wobble = |i: usize, k: f64| (((trial * 31 + i * 17) as f64 * k).sin()) * 0.3;
