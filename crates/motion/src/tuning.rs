@@ -160,8 +160,14 @@ impl Accumulator {
                 let pp = vestibular::filtered(model(), &platform[axis]);
                 let square: f64 = pv.iter().zip(&pp).map(|(a, b)| (a - b).powi(2)).sum();
                 let still = if group == 0 && axis == 2 { gravity } else { 0.0 };
-                let ps = vestibular::filtered(model(), &vec![still; n]);
-                let still_square: f64 = pv.iter().zip(&ps).map(|(a, b)| (a - b).powi(2)).sum();
+                // a still platform senses gravity on z and nothing else (a linear model at rest
+                // on zero gives exact zeros, so those axes need no filtering)
+                let still_square: f64 = if still == 0.0 {
+                    pv.iter().map(|a| a.powi(2)).sum()
+                } else {
+                    let ps = vestibular::filtered(model(), &vec![still; n]);
+                    pv.iter().zip(&ps).map(|(a, b)| (a - b).powi(2)).sum()
+                };
                 if group == 0 {
                     self.sf_square += square;
                     self.still_sf_square += still_square;

@@ -68,7 +68,6 @@ pub(crate) struct BeltPass {
     /// loaded one on give each wheel its leaving span.
     direction_x: [f64; MAX_WHEELS + LANES],
     direction_z: [f64; MAX_WHEELS + LANES],
-    turn: [f64; MAX_WHEELS],
     gradient: [f64; MAX_WHEELS],
 }
 
@@ -77,7 +76,6 @@ impl Default for BeltPass {
         BeltPass {
             direction_x: [0.0; MAX_WHEELS + LANES],
             direction_z: [0.0; MAX_WHEELS + LANES],
-            turn: [0.0; MAX_WHEELS],
             gradient: [0.0; MAX_WHEELS],
         }
     }
@@ -196,7 +194,6 @@ impl BeltLanes {
                 );
                 span.direction.0.store(&mut pass.direction_x, at);
                 span.direction.1.store(&mut pass.direction_z, at);
-                span.turn.store(&mut pass.turn, at);
                 span.piece(ld(&self.design_length))
             };
             stretch[0] += ld(&self.left_interior).ge(half).select(piece, zero);

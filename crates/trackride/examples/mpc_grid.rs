@@ -1,7 +1,7 @@
 //! Scores MPC settings on recorded runs: the source of `MpcParams`' feed-through defaults, chosen
 //! on the tuning runs of docs/motion.md ("Which cueing is better, measured") only.
 //!
-//!     cargo run --release -p motion --example mpc_grid -- RUN/timeseries.csv... "SETTING" ...
+//!     cargo run --release -p trackride --example mpc_grid -- RUN/timeseries.csv... "SETTING" ...
 //!
 //! A setting is space-separated `key=value[,value...]` overrides of the defaults: `step`,
 //! `blocks`, `decay` (reference_decay), `wf`, `ww` (3 weights), `wp`, `wv`, `wa` (6), `upd`,
@@ -15,31 +15,15 @@ use motion::mpc::{MpcCueing, MpcParams};
 use motion::requirements::RunSignals;
 use motion::tuning::TuneOptions;
 use motion::{presets, LimiterParams, MotionCueing, Platform};
+use trackride::commands::cue::read_seat_signals;
 
 const G: f64 = 9.80665;
 
+/// The seat signals of `RUN/timeseries.csv`, read as `trackride cue` reads them.
 fn read_run(path: &str) -> Result<RunSignals, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().ok_or(format!("{path}: empty"))?.split(',').collect();
-    let names = ["t", "driver_ax", "driver_ay", "driver_az", "driver_wx", "driver_wy", "driver_wz"];
-    let mut cols = [0; 7];
-    for (k, name) in names.iter().enumerate() {
-        cols[k] = head.iter().position(|h| h == name).ok_or(format!("{path}: no column {name}"))?;
-    }
-    let mut v: [Vec<f64>; 7] = Default::default();
-    for (n, line) in lines.enumerate() {
-        let fields: Vec<&str> = line.split(',').collect();
-        for (k, &c) in cols.iter().enumerate() {
-            let x = fields.get(c).and_then(|f| f.parse().ok());
-            v[k].push(x.ok_or(format!("{path}:{}: bad {}", n + 2, names[k]))?);
-        }
-    }
-    let [t, fx, fy, fz, wx, wy, wz] = v;
-    if t.len() < 2 {
-        return Err(format!("{path}: fewer than two rows"));
-    }
-    Ok(RunSignals { dt: t[1] - t[0], specific_force: [fx, fy, fz], angular_velocity: [wx, wy, wz] })
+    let dir = std::path::Path::new(path).parent().unwrap_or(std::path::Path::new("."));
+    let (_, signals) = read_seat_signals(dir).map_err(|e| format!("{path}: {e}"))?;
+    Ok(signals)
 }
 
 fn parse_setting(setting: &str) -> Result<MpcParams, String> {
