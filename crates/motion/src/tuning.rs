@@ -557,12 +557,19 @@ mod tests {
     }
 
     #[test]
-    fn the_tuned_washout_is_never_worse_than_its_start() {
+    fn the_tuned_washout_scores_what_it_reports_and_better_than_its_start() {
         let runs = [run(|i| 0.2 * (2.0 * std::f64::consts::PI * 0.3 * i as f64 * 0.01).sin())];
         let platform = presets::default_platform();
         let options = TuneOptions { max_iterations: 30, ..TuneOptions::default() };
-        let result = tune(&runs, &platform, WashoutParams::default(), options).unwrap();
-        assert!(result.objective <= result.start_objective, "{result:?}");
+        let start = WashoutParams::default();
+        let result = tune(&runs, &platform, start, options).unwrap();
+        // the reported figures are those of the returned washout and of the start, scored afresh
+        let problem = Problem { runs: &runs, platform: &platform, start, options };
+        let (e, p) = problem.parts(&result.params).unwrap();
+        let (e0, p0) = problem.parts(&start).unwrap();
+        assert_eq!((result.objective, result.penalty), (e + p, p));
+        assert_eq!(result.start_objective, e0 + p0);
+        assert!(result.objective < result.start_objective, "{result:?}");
         assert_eq!(result.penalty, 0.0);
         let again = tune(&runs, &platform, WashoutParams::default(), options).unwrap();
         assert_eq!(result, again, "a seed fixes the result");

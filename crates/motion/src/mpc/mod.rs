@@ -187,9 +187,9 @@ fn build_prediction(params: &MpcParams, cont: &model::Continuous) -> Prediction 
             hessian[(b * NU + j, b * NU + j)] += 2.0 * params.weight_acceleration[j];
         }
         if checkpoints.contains(&(k + 1)) {
-            out_sx.push(sx.rows(0, 12).into_owned());
-            out_su.push(su.rows(0, 12).into_owned());
-            out_sd.push(sd.rows(0, 12).into_owned());
+            out_sx.push(sx.rows(0, CHECKPOINT_ROWS).into_owned());
+            out_su.push(su.rows(0, CHECKPOINT_ROWS).into_owned());
+            out_sd.push(sd.rows(0, CHECKPOINT_ROWS).into_owned());
         }
     }
     Prediction { sx: out_sx, su: out_su, sd: out_sd, hessian, fx, fd }
@@ -221,6 +221,7 @@ pub struct MpcCueing {
     nvar: usize,
     state: DVector<f64>,
     input: [f64; 6],
+    work: Work,
     feedthrough: Feedthrough,
     since_update: f64,
     limiter: MotionLimiter,
@@ -236,9 +237,43 @@ impl std::fmt::Debug for MpcCueing {
     }
 }
 
+/// The vectors a sample's products are formed in, made once so that a sample allocates nothing.
+struct Work {
+    /// The vehicle's signal (ND) and the inputs held over the sample (NU).
+    signal: DVector<f64>,
+    input: DVector<f64>,
+    /// A state-sized product and a second one to add to it (NX).
+    state_sum: DVector<f64>,
+    state_term: DVector<f64>,
+    /// The cost's linear part and a second product to add to it (one per variable but the slack).
+    linear_sum: DVector<f64>,
+    linear_term: DVector<f64>,
+    /// A checkpoint's free response (its pose and rate) and a second product to add to it.
+    free_sum: DVector<f64>,
+    free_term: DVector<f64>,
+}
+
+impl Work {
+    fn new(variables: usize, checkpoint_rows: usize) -> Self {
+        Work {
+            signal: DVector::zeros(ND),
+            input: DVector::zeros(NU),
+            state_sum: DVector::zeros(NX),
+            state_term: DVector::zeros(NX),
+            linear_sum: DVector::zeros(variables),
+            linear_term: DVector::zeros(variables),
+            free_sum: DVector::zeros(checkpoint_rows),
+            free_term: DVector::zeros(checkpoint_rows),
+        }
+    }
+}
+
 /// m or rad: a platform this close to the MPC's pose is following the plan (the limiter's
 /// position differs from its target by rounding when it does not act).
 const FOLLOWING_TOLERANCE: f64 = 1e-9;
+
+/// The states a checkpoint bounds: the pose and its rate, the model's first 12.
+const CHECKPOINT_ROWS: usize = 12;
 
 /// Rows of the constraint matrix: per checkpoint, pose (2×6), rate (2×6), legs (2×6); then the
 /// accelerations' bounds (2 per variable) and the slack's sign.
@@ -411,6 +446,7 @@ impl MpcCueing {
             nvar,
             state: DVector::zeros(NX),
             input: [0.0; 6],
+            work: Work::new(nvar - 1, CHECKPOINT_ROWS),
             feedthrough,
             // solve on the first sample
             since_update: f64::INFINITY,
@@ -419,7 +455,7 @@ impl MpcCueing {
         };
         mpc.fill_constant_rows();
         // Set up now (not on the first sample) so a bad setting fails here.
-        mpc.solve(&DVector::zeros(ND));
+        mpc.solve();
         mpc.stats = SolverStats::default();
         mpc.input = [0.0; 6];
         if mpc.solver.is_none() {
@@ -457,12 +493,18 @@ impl MpcCueing {
         self.b_values[self.rows - 1] = 0.0;
     }
 
-    /// Rewrites q, A and b for the current state and the vehicle signal `d`, and solves.
-    fn solve(&mut self, d: &DVector<f64>) {
+    /// Rewrites q, A and b for the current state and the vehicle signal in `work.signal`, and
+    /// solves.
+    fn solve(&mut self) {
         let pr = &self.prediction;
         let nu = self.nvar - 1;
-        let lin = &pr.fx * &self.state + &pr.fd * d;
-        self.q_values[..nu].copy_from_slice(lin.as_slice());
+        let work = &mut self.work;
+        let d = &work.signal;
+        // each product as `a * x` forms it (gemv with β = 0), summed as `+` sums
+        work.linear_sum.gemv(1.0, &pr.fx, &self.state, 0.0);
+        work.linear_term.gemv(1.0, &pr.fd, d, 0.0);
+        work.linear_sum += &work.linear_term;
+        self.q_values[..nu].copy_from_slice(work.linear_sum.as_slice());
         self.q_values[nu] = self.params.slack_linear;
         // The platform is where the MPC's part and the feed-through put it; the feed-through's
         // part is held over the horizon (a vibration of millimetres to centimetres about it).
@@ -475,7 +517,10 @@ impl MpcCueing {
         let stride = self.rows;
         for (k, ((sx, su), sd)) in pr.sx.iter().zip(&pr.su).zip(&pr.sd).enumerate() {
             // the free response (U = 0) of pose and rate at this checkpoint
-            let free = sx * &self.state + sd * d;
+            work.free_sum.gemv(1.0, sx, &self.state, 0.0);
+            work.free_term.gemv(1.0, sd, d, 0.0);
+            work.free_sum += &work.free_term;
+            let free = &work.free_sum;
             let row0 = k * ROWS_PER_CHECKPOINT;
             for i in 0..6 {
                 let hi = self.params.excursion_fraction * lim.excursion_max[i];
@@ -567,14 +612,21 @@ impl MpcCueing {
             angular_velocity[2],
         ];
         self.feedthrough.step(&mut d);
-        let d = DVector::from_column_slice(&d);
+        self.work.signal.copy_from_slice(&d);
         if self.since_update + 1e-9 * self.dt >= self.params.update_interval {
-            self.solve(&d);
+            self.solve();
             self.since_update = 0.0;
         }
         self.since_update += self.dt;
-        let u = DVector::from_column_slice(&self.input);
-        self.state = &self.ad_dt * &self.state + &self.bd_dt * &u + &self.ed_dt * &d;
+        let work = &mut self.work;
+        work.input.copy_from_slice(&self.input);
+        // x ← A x + B u + E d, summed in that order
+        work.state_sum.gemv(1.0, &self.ad_dt, &self.state, 0.0);
+        work.state_term.gemv(1.0, &self.bd_dt, &work.input, 0.0);
+        work.state_sum += &work.state_term;
+        work.state_term.gemv(1.0, &self.ed_dt, &work.signal, 0.0);
+        work.state_sum += &work.state_term;
+        std::mem::swap(&mut self.state, &mut work.state_sum);
         let raw = Pose::from_array(std::array::from_fn(|i| self.state[i] + self.feedthrough.pose(i)));
         let (pose, legs, limited) = self.limiter.step(raw);
         self.counts.add(limited);
