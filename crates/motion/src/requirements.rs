@@ -86,8 +86,7 @@ pub(crate) fn quantile_abs(values: &mut [f64], q: f64) -> f64 {
         return 0.0;
     }
     values.iter_mut().for_each(|v| *v = v.abs());
-    values.sort_by(f64::total_cmp);
-    numerics::stats::quantile_sorted(values, q)
+    numerics::stats::quantile_in_place(values, q)
 }
 
 /// The unlimited washout pose for one run.

@@ -91,6 +91,30 @@ struct Accumulator {
     limited: u64,
 }
 
+/// What a run's vehicle motion feels like, whatever the cueing: its specific force (x, y, z) and
+/// angular velocity (roll, pitch, yaw) through the vestibular models, and what a platform that
+/// does not move makes the z otolith feel (gravity). Filtered once per run; the models are causal,
+/// so the first n samples of these are the filtered first n samples of the run.
+#[derive(Debug, Clone)]
+struct PerceivedVehicle {
+    axes: [Vec<f64>; 6],
+    still_z: Vec<f64>,
+    gravity: f64,
+}
+
+impl PerceivedVehicle {
+    fn of(run: &RunSignals, gravity: f64) -> Self {
+        let signals = [&run.specific_force, &run.angular_velocity];
+        let axes = std::array::from_fn(|k| {
+            let model = if k < 3 { vestibular::otolith(run.dt) } else { vestibular::canal(run.dt) };
+            vestibular::filtered(model, &signals[k / 3][k % 3])
+        });
+        let n = run.specific_force[2].len();
+        let still_z = vestibular::filtered(vestibular::otolith(run.dt), &vec![gravity; n]);
+        Self { axes, still_z, gravity }
+    }
+}
+
 fn correlation(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len().max(1) as f64;
     let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
@@ -108,7 +132,7 @@ fn correlation(x: &[f64], y: &[f64]) -> f64 {
 }
 
 impl Accumulator {
-    fn add(&mut self, cueing: &mut dyn MotionCueing, run: &RunSignals, gravity: f64) {
+    fn add(&mut self, cueing: &mut dyn MotionCueing, run: &RunSignals, perceived: &PerceivedVehicle) {
         let n = run.specific_force[0].len();
         let before = cueing.limit_counts();
         let commands: Vec<PlatformCommand> = (0..n)
@@ -120,17 +144,18 @@ impl Accumulator {
             .collect();
         let limited = cueing.limit_counts().limited - before.limited;
         let hexapod = *cueing.hexapod();
-        self.add_commands(run, &commands, &hexapod, gravity, limited);
+        self.add_commands(run, perceived, &commands, &hexapod, limited);
     }
 
     fn add_commands(
         &mut self,
         run: &RunSignals,
+        perceived: &PerceivedVehicle,
         commands: &[PlatformCommand],
         hexapod: &Hexapod,
-        gravity: f64,
         limited: u64,
     ) {
+        let gravity = perceived.gravity;
         let n = commands.len().min(run.specific_force[0].len());
         let hp = *hexapod.params();
         let neutral = hexapod.neutral_leg_lengths()[0];
@@ -154,10 +179,9 @@ impl Accumulator {
             [(&run.specific_force, &pf), (&run.angular_velocity, &pw)].into_iter().enumerate()
         {
             for axis in 0..3 {
-                let model =
-                    || if group == 0 { vestibular::otolith(run.dt) } else { vestibular::canal(run.dt) };
-                let pv = vestibular::filtered(model(), &vehicle[axis][..n]);
-                let pp = vestibular::filtered(model(), &platform[axis]);
+                let model = if group == 0 { vestibular::otolith(run.dt) } else { vestibular::canal(run.dt) };
+                let pv = &perceived.axes[3 * group + axis][..n];
+                let pp = vestibular::filtered(model, &platform[axis]);
                 let square: f64 = pv.iter().zip(&pp).map(|(a, b)| (a - b).powi(2)).sum();
                 let still = if group == 0 && axis == 2 { gravity } else { 0.0 };
                 // a still platform senses gravity on z and nothing else (a linear model at rest
@@ -165,8 +189,7 @@ impl Accumulator {
                 let still_square: f64 = if still == 0.0 {
                     pv.iter().map(|a| a.powi(2)).sum()
                 } else {
-                    let ps = vestibular::filtered(model(), &vec![still; n]);
-                    pv.iter().zip(&ps).map(|(a, b)| (a - b).powi(2)).sum()
+                    pv.iter().zip(&perceived.still_z[..n]).map(|(a, b)| (a - b).powi(2)).sum()
                 };
                 if group == 0 {
                     self.sf_square += square;
@@ -177,7 +200,7 @@ impl Accumulator {
                 }
                 let excited = vehicle[axis][..n].iter().any(|v| (v - still).abs() > 1e-6);
                 if excited {
-                    self.correlations[group].push(correlation(&pv, &pp));
+                    self.correlations[group].push(correlation(pv, &pp));
                 }
             }
         }
@@ -212,7 +235,7 @@ pub fn score_commands(
     limited: u64,
 ) -> CueingScore {
     let mut acc = Accumulator::default();
-    acc.add_commands(run, commands, hexapod, gravity, limited);
+    acc.add_commands(run, &PerceivedVehicle::of(run, gravity), commands, hexapod, limited);
     acc.finish()
 }
 
@@ -225,7 +248,7 @@ pub fn score<E>(
     let mut acc = Accumulator::default();
     for run in runs {
         let mut cueing = make(run.dt)?;
-        acc.add(cueing.as_mut(), run, gravity);
+        acc.add(cueing.as_mut(), run, &PerceivedVehicle::of(run, gravity));
     }
     Ok(acc.finish())
 }
@@ -301,22 +324,40 @@ pub fn params_at(start: &WashoutParams, x: &[f64]) -> WashoutParams {
 
 struct Problem<'a> {
     runs: &'a [RunSignals],
+    /// The runs' vehicle motion as felt, at the start's gravity (the tuner leaves gravity alone).
+    perceived: Vec<PerceivedVehicle>,
     platform: &'a Platform,
     start: WashoutParams,
     options: TuneOptions,
 }
 
-impl Problem<'_> {
+impl<'a> Problem<'a> {
+    fn new(
+        runs: &'a [RunSignals],
+        platform: &'a Platform,
+        start: WashoutParams,
+        options: TuneOptions,
+    ) -> Self {
+        let perceived = runs.iter().map(|run| PerceivedVehicle::of(run, start.gravity)).collect();
+        Problem { runs, perceived, platform, start, options }
+    }
+
     /// (error part, penalty part) of the objective at `p`.
     fn parts(&self, p: &WashoutParams) -> Result<(f64, f64), WashoutError> {
         let platform = self.platform;
         let mut error = 0.0;
-        for run in self.runs {
-            let s = score(std::slice::from_ref(run), p.gravity, |dt| {
-                Cueing::new(platform, *p, LimiterParams::default(), dt)
-                    .map(|c| Box::new(c) as Box<dyn MotionCueing>)
-            })?;
-            error += s.share_of_still(self.options.angular_weight);
+        for (run, perceived) in self.runs.iter().zip(&self.perceived) {
+            let fresh;
+            let perceived = if perceived.gravity == p.gravity {
+                perceived
+            } else {
+                fresh = PerceivedVehicle::of(run, p.gravity);
+                &fresh
+            };
+            let mut cueing = Cueing::new(platform, *p, LimiterParams::default(), run.dt)?;
+            let mut acc = Accumulator::default();
+            acc.add(&mut cueing, run, perceived);
+            error += acc.finish().share_of_still(self.options.angular_weight);
         }
         error /= self.runs.len() as f64;
         let mut penalty = 0.0;
@@ -400,7 +441,7 @@ pub fn tune(
     if runs.is_empty() {
         return Err(TuneError::NoRuns);
     }
-    let problem = Problem { runs, platform, start, options };
+    let problem = Problem::new(runs, platform, start, options);
     let (e0, p0) = problem.parts(&start)?;
     let mut state = options.seed;
     let origin = vec![0.0; DIMENSIONS];
@@ -422,7 +463,7 @@ pub fn tune(
     let best = state.best_param.clone().unwrap_or(origin);
     let iterations = state.iter;
     let params = params_at(&start, &best);
-    let problem = Problem { runs, platform, start, options };
+    let problem = Problem::new(runs, platform, start, options);
     let (e, pen) = problem.parts(&params)?;
     // Nelder–Mead only ever keeps better points, but the start is a vertex it may have left.
     if e + pen > e0 + p0 {
@@ -458,12 +499,7 @@ mod tests {
     /// (error part, penalty part) of the default washout's objective on `runs`.
     fn default_parts(runs: &[RunSignals]) -> (f64, f64) {
         let platform = presets::default_platform();
-        let problem = Problem {
-            runs,
-            platform: &platform,
-            start: WashoutParams::default(),
-            options: TuneOptions::default(),
-        };
+        let problem = Problem::new(runs, &platform, WashoutParams::default(), TuneOptions::default());
         problem.parts(&WashoutParams::default()).unwrap()
     }
 
@@ -564,7 +600,7 @@ mod tests {
         let start = WashoutParams::default();
         let result = tune(&runs, &platform, start, options).unwrap();
         // the reported figures are those of the returned washout and of the start, scored afresh
-        let problem = Problem { runs: &runs, platform: &platform, start, options };
+        let problem = Problem::new(&runs, &platform, start, options);
         let (e, p) = problem.parts(&result.params).unwrap();
         let (e0, p0) = problem.parts(&start).unwrap();
         assert_eq!((result.objective, result.penalty), (e + p, p));

@@ -27,6 +27,22 @@ pub fn quantile(values: &[f64], q: f64) -> f64 {
     quantile_sorted(&sorted, q)
 }
 
+/// [`quantile`] of `values`, reordering them in place: the one or two order statistics it needs
+/// are selected (O(n)) instead of the whole slice sorted, with the same result bit for bit.
+pub fn quantile_in_place(values: &mut [f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    let position = q.clamp(0.0, 1.0) * (values.len() - 1) as f64;
+    let lower = position.floor() as usize;
+    let upper = position.ceil() as usize;
+    let fraction = position - lower as f64;
+    let (_, &mut low, above) = values.select_nth_unstable_by(lower, f64::total_cmp);
+    // the next order statistic is the least of those above the lower one
+    let high = if upper == lower { low } else { above.iter().copied().min_by(f64::total_cmp).unwrap_or(low) };
+    low + (high - low) * fraction
+}
+
 /// [`quantile`] on an already sorted slice.
 pub fn quantile_sorted(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
@@ -122,6 +138,25 @@ mod tests {
         // numpy.quantile([1, 2, 3, 4], 0.25) = 1.75
         assert!((quantile(&[4.0, 1.0, 3.0, 2.0], 0.25) - 1.75).abs() < 1e-15);
         assert_eq!(quantile(&[5.0], 0.9), 5.0);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn selecting_gives_the_sorted_quantile_bit_for_bit(
+            values in proptest::collection::vec(proptest::num::f64::ANY, 0..60),
+            q in 0.0f64..=1.0,
+        ) {
+            let mut sorted = values.clone();
+            sorted.sort_by(f64::total_cmp);
+            let expected = if values.is_empty() { f64::NAN } else { quantile_sorted(&sorted, q) };
+            let got = quantile_in_place(&mut values.clone(), q);
+            // a NaN's payload after arithmetic is the compiler's choice of operand order
+            if expected.is_nan() {
+                proptest::prop_assert!(got.is_nan());
+            } else {
+                proptest::prop_assert_eq!(got.to_bits(), expected.to_bits());
+            }
+        }
     }
 
     #[test]
