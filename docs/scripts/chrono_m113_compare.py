@@ -79,13 +79,15 @@ def read_columns(path, names):
 
 
 def chrono_record(ref_dir, case):
-    c = read_columns(ref_dir / f"{case}.csv", ["t", "x_ref", "speed", "pitch_rad", "fz_drv"])
-    return {"t": c["t"], "d": c["x_ref"], "speed": c["speed"], "pitch": c["pitch_rad"], "fz": c["fz_drv"]}
+    c = read_columns(ref_dir / f"{case}.csv", ["t", "x_ref", "speed", "pitch_rad", "fz_drv", "z_com", "roll_rad"])
+    return {"t": c["t"], "d": c["x_ref"], "speed": c["speed"], "pitch": c["pitch_rad"], "fz": c["fz_drv"],
+            "z": c["z_com"], "roll": c["roll_rad"]}
 
 
 def trackride_record(out_dir):
-    c = read_columns(out_dir / "timeseries.csv", ["t", "s", "speed", "pitch", "driver_az"])
-    return {"t": c["t"], "d": c["s"], "speed": c["speed"], "pitch": c["pitch"], "fz": c["driver_az"]}
+    c = read_columns(out_dir / "timeseries.csv", ["t", "s", "speed", "pitch", "driver_az", "hull_z", "roll"])
+    return {"t": c["t"], "d": c["s"], "speed": c["speed"], "pitch": c["pitch"], "fz": c["driver_az"],
+            "z": c["hull_z"], "roll": c["roll"]}
 
 
 def rate_of(rec):
@@ -140,6 +142,27 @@ def comfort(binary, t, az, work_dir, name):
     return report["axes"]["z"]["weighted_rms"], report["absorbed_power_w"]
 
 
+SOURCE_BANDS = [(0.3, 2.0), (2.0, 10.0), (10.0, 30.0)]
+
+
+def vibration_sources(rec, lo_d, hi_d):
+    """Where the seat's vertical vibration comes from, per band: r.m.s. of the seat's fz, of the
+    centre of mass's vertical acceleration, and of the hull's pitch and roll accelerations (each
+    differentiated twice from the 1 kHz record, band-passed by a 4th-order Butterworth, zero
+    phase), over the distance window. The seat sits 2 m ahead of and 0.5 m beside the centre of
+    mass in both models, so fz ≈ heave − 2·pitch + 0.5·roll accelerations (pitch positive nose down)."""
+    rate = rate_of(rec)
+    w = span(rec["d"], lo_d, hi_d)
+    second = {k: np.gradient(np.gradient(rec[k], rec["t"]), rec["t"]) for k in ("z", "pitch", "roll")}
+    out = []
+    for lo, hi in SOURCE_BANDS:
+        sos = signal.butter(4, [lo, hi], btype="band", fs=rate, output="sos")
+        band = lambda x: float(np.std(signal.sosfiltfilt(sos, x)[w]))
+        out.append({"band_hz": [lo, hi], "fz": band(rec["fz"]), "heave": band(second["z"]),
+                    "pitch": band(second["pitch"]), "roll": band(second["roll"])})
+    return out
+
+
 def windows_from_chrono(chrono):
     """Distance windows (m) of each case, from Chrono's records (time thresholds -> x_ref)."""
     def d_at(rec, t0):
@@ -174,6 +197,7 @@ def figures(recs, win, binary, work_dir, tag):
     band = (freq >= 2.0) & (freq <= 60.0)
     out["flat_welch"] = float(freq[band][np.argmax(psd[band])])
     info["flat_10"] = {
+        "sources": vibration_sources(rec, win["flat_10"]["from"], win["flat_10"]["to"]),
         "t_window_s": [float(rec["t"][w][0]), float(rec["t"][w][-1])],
         # how much there is in the band the peak is searched in (r.m.s. from the Welch PSD)
         "raw_fz_rms_2_60_hz": float(np.sqrt(np.sum(psd[band]) * (freq[1] - freq[0]))),
@@ -217,6 +241,7 @@ def figures(recs, win, binary, work_dir, tag):
     fzl = lowpass(rec["fz"], LOWPASS_HZ, rate)
     out["rnd_wk"], out["rnd_power"] = comfort(binary, rec["t"][w], fzl[w] - G, work_dir, f"{tag}_random_10")
     info["random_10"] = {
+        "sources": vibration_sources(rec, win["random_10"]["from"], win["random_10"]["to"]),
         "t_window_s": [float(rec["t"][w][0]), float(rec["t"][w][-1])],
         "d_window_m": [float(rec["d"][w][0]), float(rec["d"][w][-1])],
         "speed_range_mps": [float(np.min(rec["speed"][w])), float(np.max(rec["speed"][w]))],
@@ -369,6 +394,15 @@ def main():
         f"trackride {tr_info['halfround_08']['zero_crossings']}.",
         "",
     ]
+    lines += ["Where the seat's vertical vibration comes from (r.m.s. per band: seat fz, the centre of mass's "
+              "vertical acceleration, the hull's pitch and roll accelerations; m/s², rad/s²):", "",
+              "| case | band (Hz) | fz Chrono / trackride | heave | pitch | roll |", "|---|---|---|---|---|---|"]
+    for case in ("flat_10", "random_10"):
+        for c, t in zip(ch_info[case]["sources"], tr_info[case]["sources"]):
+            lo, hi = c["band_hz"]
+            lines.append(f"| {case} | {lo:g}-{hi:g} | " + " | ".join(
+                f"{fmt(c[k])} / {fmt(t[k])}" for k in ("fz", "heave", "pitch", "roll")) + " |")
+    lines.append("")
     m = modes(binary)
     if m:
         ctx = [f"{x['motion']} {x['natural_frequency_hz']:.3g} Hz (ζ {x['damping_ratio']:.3g}"

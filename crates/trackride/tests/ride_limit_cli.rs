@@ -41,8 +41,8 @@ fn bad_input_names_the_flag_and_creates_nothing() {
 
 /// A coarse but real search over 0.5 to 3 in of NRMM roughness on both presets, one seed, 60 m
 /// runs at 1 ms: rougher ground must not allow a higher ride-limited speed (the NRMM curve falls),
-/// and 3 in must be limited inside the range. The range starts at the command's default 2 km/h:
-/// the m113 preset's limit on 2 and 3 in lies at 3 to 4 km/h (docs/ride-limit.md). The curve file
+/// and 3 in must not be above the range. The range starts at the command's default 2 km/h: the
+/// m113 preset's limit on 2 and 3 in lies at 2 to 3 km/h (docs/ride-limit.md). The curve file
 /// holds every run of the search, the plot both panels.
 #[test]
 fn rougher_ground_gives_a_lower_ride_limited_speed_on_both_presets() {
@@ -110,10 +110,16 @@ fn rougher_ground_gives_a_lower_ride_limited_speed_on_both_presets() {
             let grid = rows.iter().filter(|r| r[0] == cm && on_grid(r[1])).count();
             assert_eq!(grid, 16, "{preset} {cm} cm");
         }
-        // every speed at or below a point's limit passes, and the criterion is larger on rougher
-        // ground at the same speed (absorbed power grows with the square of the roughness)
-        for (cm, limit) in [1.27, 2.54, 5.08, 7.62].iter().zip(&speeds) {
-            assert!(rows.iter().filter(|r| r[0] == *cm && r[1] <= *limit).all(|r| r[2] <= 6.0));
+        // every speed at or below a limit found in range passes (below the range none does: the
+        // slowest speed fails), and the criterion is larger on rougher ground at the same speed
+        // (absorbed power grows with the square of the roughness)
+        for ((cm, limit), p) in [1.27, 2.54, 5.08, 7.62].iter().zip(&speeds).zip(points) {
+            let tried = rows.iter().filter(|r| r[0] == *cm && r[1] <= *limit);
+            if p["below_range"] == true {
+                assert!(tried.clone().all(|r| r[2] > 6.0), "{preset} {cm} cm: {p}");
+            } else {
+                assert!(tried.clone().all(|r| r[2] <= 6.0), "{preset} {cm} cm: {p}");
+            }
         }
         let at = |cm: f64, v: f64| rows.iter().find(|r| r[0] == cm && r[1] == v).unwrap()[2];
         assert!(at(7.62, 18.0) > at(1.27, 18.0));

@@ -34,21 +34,25 @@ fn static_sag_equals_weight_over_summed_wheel_rate() {
     assert!((sag - expected).abs() < 1e-3 * expected, "sag {sag} m, expected {expected} m");
 }
 
-/// Preloads derived from static equilibrium put the hull at design height, level, at rest; the
-/// seat then feels exactly gravity. (With the shoes' joints under the wheels, a wheel resting on a
-/// joint's edge also pushes along the path, which the driving force then holds: left out here.)
+/// Preloads derived from static equilibrium put the hull at design height, level, at rest; given
+/// preloads (the `m113`'s are Chrono's) put it where they balance, which need not be level. Either
+/// way the seat then feels exactly gravity. (With the shoes' joints under the wheels, a wheel
+/// resting on a joint's edge also pushes along the path, which the driving force then holds: left
+/// out here.)
 #[test]
 fn presets_start_level_at_rest_and_the_seat_reads_gravity() {
     for name in presets::NAMES {
         let mut v = presets::by_name(name).unwrap();
         v.engine = None;
+        let derived = v.stations.iter().all(|s| s.preload.is_none());
         let ground = flat(&v);
         let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
         let sim = Simulation::with_settings(v, ground, Manoeuvre::constant(0.0), Vec::new(), smooth).unwrap();
         let s = sim.sample();
         // level up to the pads' unequal compression under unequal wheel loads (a few mm over the
-        // track length)
-        assert!(s.pitch.abs() < 5e-3 && s.roll.abs() < 1e-3, "{name}: {s:?}");
+        // track length); with given preloads, upright
+        let pitch_bound = if derived { 5e-3 } else { 0.05 };
+        assert!(s.pitch.abs() < pitch_bound && s.roll.abs() < 1e-3, "{name}: {s:?}");
         // gravity seen in the (slightly pitched) hull frame: (−g sin p, g sin r cos p, g cos r cos p)
         let g = 9.81;
         assert!(
@@ -62,8 +66,15 @@ fn presets_start_level_at_rest_and_the_seat_reads_gravity() {
             "{name}: driver_ay {}",
             s.driver_ay
         );
+        let per_side = sim.wheel_count() / 2;
         for i in 0..sim.wheel_count() {
-            assert!(sim.wheel(i).in_contact, "{name}: wheel {i} off the ground at rest");
+            // under a tight track (the `m113`'s 100 kN) the belt bent round an end wheel up to
+            // the sprocket or idler can carry that wheel clear of the ground, as in Chrono's M113
+            let end_wheel = i % per_side == 0 || i % per_side == per_side - 1;
+            assert!(
+                sim.wheel(i).in_contact || (!derived && end_wheel),
+                "{name}: wheel {i} off the ground at rest"
+            );
             assert!(sim.wheel(i).travel.abs() < 1e-3, "{name}: wheel {i} travel {}", sim.wheel(i).travel);
         }
     }

@@ -21,10 +21,11 @@ fn half_round(v: &VehicleParams, at: f64) -> terrain::Profile {
         .unwrap()
 }
 
-/// Crawling over a 0.2 m half-round, the front left road wheel's centre rises by the whole
+/// Crawling over a 0.2 m half-round, the second left road wheel's centre rises by the whole
 /// 0.2 m less what its pad gives under the extra load it carries on top (ΔN/k_pad): a wheel rolls
 /// over an obstacle, it does not average it over a footprint (which would make it ≈ 0.09 m).
-/// Smooth shoes, so that no joint dip (≤ 0.8 mm) sits under the wheel at either instant.
+/// (The first rides on the belt, its tight end span up to the sprocket holding it clear of the
+/// ground.) Smooth shoes, so that no joint dip (≤ 1.2 mm) sits under the wheel at either instant.
 #[test]
 fn a_road_wheel_crawling_over_a_half_round_rises_by_its_height() {
     let v = m113_without_engine();
@@ -32,12 +33,13 @@ fn a_road_wheel_crawling_over_a_half_round_rises_by_its_height() {
     let ground = half_round(&v, 12.0);
     let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
     let mut sim = Simulation::with_settings(v, ground, Manoeuvre::constant(0.3), Vec::new(), smooth).unwrap();
-    let before = sim.wheel(0);
+    let before = sim.wheel(1);
+    assert!(before.in_contact, "the second road wheel is off the ground at rest");
     let mut top = before;
     for _ in 0..60_000 {
         sim.step().unwrap();
-        if sim.wheel(0).height > top.height {
-            top = sim.wheel(0);
+        if sim.wheel(1).height > top.height {
+            top = sim.wheel(1);
         }
     }
     let rise = top.height - before.height;
@@ -212,7 +214,7 @@ fn step_at(v: &VehicleParams, at: f64) -> terrain::Profile {
 /// equilibrium there: the equilibrium found by Newton's method on the force balance with the
 /// vehicle placed over the step where it stopped (what `Simulation::new` solves before any step is
 /// taken), not by stepping. Stopped and settled, the dampers, the inertia and the drive force drop
-/// out, so the two agree to 0.2 % of the pitch change and 0.5 mm in height (it comes out 0.02 %).
+/// out, so the two agree to 0.2 % of the pitch change and 0.5 mm in height (it comes out 1e-9 of it).
 #[test]
 fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     let v = m113_without_engine();
@@ -229,15 +231,21 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
         speed: SpeedProfile::Points(vec![(0.0, speed), (start / speed, speed), (start / speed + 1.0, 0.0)]),
         ..Manoeuvre::constant(speed)
     };
-    // it stops about 0.25 m on from `start` (the speed ramps down over 1 s)
-    let stop = start + 0.5 * speed;
-    let mut sim =
-        Simulation::with_settings(v.clone(), step_at(&v, stop + edge), crawl, Vec::new(), smooth).unwrap();
-    while sim.time() < start / speed + 15.0 {
-        sim.step().unwrap();
-    }
-    let settled = sim.sample();
+    // the m113's pitch is lightly damped (ζ ≈ 0.02 at 0.7 Hz: 1/e in 14 s)
+    let settle = |ground: terrain::Profile| {
+        let mut sim =
+            Simulation::with_settings(v.clone(), ground, crawl.clone(), Vec::new(), smooth).unwrap();
+        while sim.time() < start / speed + 60.0 {
+            sim.step().unwrap();
+        }
+        sim.sample()
+    };
+    // where it stops (the speed ramps down over 1 s), found on level ground: far enough from
+    // both wheels that neither rolls against the step's edge, so no drive force holds it there
+    let stop = settle(step_at(&v, 1e3)).s;
+    let settled = settle(step_at(&v, stop + edge));
     assert!(settled.speed.abs() < 1e-4, "still moving at {} m/s", settled.speed);
+    assert!(settled.traction.abs() < 10.0, "held on the step by {} N", settled.traction);
 
     let at_rest = |step: f64| {
         Simulation::with_settings(v.clone(), step_at(&v, step), Manoeuvre::constant(0.0), Vec::new(), smooth)

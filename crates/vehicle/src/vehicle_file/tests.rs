@@ -93,10 +93,15 @@ fn absent_options_are_left_out_and_read_as_none() {
     let m113 = presets::m113();
     assert!(m113.gun.is_none() && m113.stations[2].damper.is_none());
     let text = to_toml(&m113);
-    // the one `preload` is the tensioner's; no station has one
-    assert!(!text.contains("[gun]") && text.matches("preload = ").count() == 1, "{text}");
+    assert!(!text.contains("[gun]"), "{text}");
     let back = load(&text).unwrap();
     assert!(back.gun.is_none() && back.stations[2].damper.is_none() && back.stations[0].damper.is_some());
+    // the mbt's stations derive their preloads: its one `preload` is the tensioner's
+    let mbt = presets::mbt();
+    assert!(mbt.stations.iter().all(|s| s.preload.is_none()));
+    let text = to_toml(&mbt);
+    assert_eq!(text.matches("preload = ").count(), 1, "{text}");
+    assert!(load(&text).unwrap().stations.iter().all(|s| s.preload.is_none()));
 }
 
 #[test]

@@ -25,15 +25,17 @@ pub fn m113() -> VehicleParams {
         .iter()
         .zip(has_shock)
         .map(|(&x, shock)| RoadWheelStationParams {
-            pivot_x: x,
-            pivot_z: -0.215,
+            // Chrono's suspension location is the wheel centre at design; the arm's chassis
+            // joint sits (0.288, 0.134) from it
+            pivot_x: x + 0.288,
+            pivot_z: -0.215 + 0.134,
             // Chrono's arm length, not 1/π
             #[allow(clippy::approx_constant)]
             arm_length: 0.318,
-            static_arm_angle: 0.35,
+            static_arm_angle: 0.134f64.atan2(0.288),
             torsion_stiffness: 2.5e4,
             torsion_damping: 5e2,
-            preload: None,
+            preload: Some(1e4),
             damper: shock.then_some(DamperParams {
                 bump: 1e2,
                 rebound: 1e2,
@@ -41,7 +43,7 @@ pub fn m113() -> VehicleParams {
                 blow_off_ratio: 1.0,
             }),
             bump_stop: StopParams { clearance: 0.12, stiffness: 1e6, progressive: 1e8 },
-            rebound_stop: StopParams { clearance: 0.15, stiffness: 1e6, progressive: 1e8 },
+            rebound_stop: StopParams { clearance: 0.25, stiffness: 1e6, progressive: 1e8 },
             wheel_mass: ROAD_WHEEL_MASS,
             arm_mass: ARM_MASS,
             wheel_radius: 0.305,
@@ -69,7 +71,7 @@ pub fn m113() -> VehicleParams {
             shoe_mass: SHOE_MASS,
             shoe_count: 63,
             shoe_thickness: 0.06,
-            shoe_joint_gap: 0.154 - 0.11,
+            shoe_joint_gap: 0.154 - 0.10,
             longitudinal_stiffness: 1e9,
         },
         stations,
@@ -82,7 +84,10 @@ pub fn m113() -> VehicleParams {
         },
         rear_wheel: HullWheelParams { x: -3.95, z: -0.12, radius: 0.255, mass: IDLER_MASS },
         sprocket: SprocketParams { end: TrackEnd::Front, teeth: 10 },
-        tensioner: TensionerParams { stiffness: 1e6, damping: 1.4e4, preload: 2e4, axis: [-1.0, 0.0] },
+        // Chrono's tensioner force at rest on level ground: its law 2e4 − 1e6·(l − 0.75) N, fitted
+        // at l = 0.5 m, less what the 63-shoe loop lets the idler back (measured in Chrono,
+        // docs/scripts/chrono_m113/diagnostics)
+        tensioner: TensionerParams { stiffness: 1e6, damping: 1.4e4, preload: 1.83e5, axis: [-1.0, 0.0] },
         gun: None,
         engine: Some(EngineParams {
             mount: [-0.7, -0.5, 0.3],
