@@ -33,10 +33,7 @@ pub fn quantile_in_place(values: &mut [f64], q: f64) -> f64 {
     if values.is_empty() {
         return f64::NAN;
     }
-    let position = q.clamp(0.0, 1.0) * (values.len() - 1) as f64;
-    let lower = position.floor() as usize;
-    let upper = position.ceil() as usize;
-    let fraction = position - lower as f64;
+    let (lower, upper, fraction) = order_statistics(values.len(), q);
     let (_, &mut low, above) = values.select_nth_unstable_by(lower, f64::total_cmp);
     // the next order statistic is the least of those above the lower one
     let high = if upper == lower { low } else { above.iter().copied().min_by(f64::total_cmp).unwrap_or(low) };
@@ -48,11 +45,16 @@ pub fn quantile_sorted(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }
-    let position = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
-    let lower = position.floor() as usize;
-    let upper = position.ceil() as usize;
-    let fraction = position - lower as f64;
+    let (lower, upper, fraction) = order_statistics(sorted.len(), q);
     sorted[lower] + (sorted[upper] - sorted[lower]) * fraction
+}
+
+/// The two order statistics (0-based) the `q`-quantile of `len` values lies between, and its
+/// fraction of the way from the first to the second.
+fn order_statistics(len: usize, q: f64) -> (usize, usize, f64) {
+    let position = q.clamp(0.0, 1.0) * (len - 1) as f64;
+    let lower = position.floor() as usize;
+    (lower, position.ceil() as usize, position - lower as f64)
 }
 
 /// The standard normal distribution's quantile Φ⁻¹(p) for p in (0, 1), by Acklam's rational
