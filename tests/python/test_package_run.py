@@ -181,7 +181,9 @@ speed_kmh = 0.0
 
 def test_ctrl_c_stops_a_run_with_keyboard_interrupt():
     # Ten simulated hours take far longer than the second the test waits; Python's SIGINT
-    # handler must reach the run while it steps, not only after it returns.
+    # handler must reach the run while it steps, not only after it returns. The handler is
+    # Python's own, whatever an earlier test of the session left in its place.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.perf_counter()
     timer.start()
@@ -190,6 +192,7 @@ def test_ctrl_c_stops_a_run_with_keyboard_interrupt():
             trackride.run(LONG_IDLE)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert time.perf_counter() - start < 5.0
     # the interpreter and the package go on as before
     assert trackride.run(SCENARIO).timeseries["t"][-1] == pytest.approx(4.0)
