@@ -346,14 +346,9 @@ impl<'a> Problem<'a> {
     fn parts(&self, p: &WashoutParams) -> Result<(f64, f64), WashoutError> {
         let platform = self.platform;
         let mut error = 0.0;
+        // `params_at` keeps the start's gravity, which the runs were filtered at
+        debug_assert_eq!(p.gravity, self.start.gravity);
         for (run, perceived) in self.runs.iter().zip(&self.perceived) {
-            let fresh;
-            let perceived = if perceived.gravity == p.gravity {
-                perceived
-            } else {
-                fresh = PerceivedVehicle::of(run, p.gravity);
-                &fresh
-            };
             let mut cueing = Cueing::new(platform, *p, LimiterParams::default(), run.dt)?;
             let mut acc = Accumulator::default();
             acc.add(&mut cueing, run, perceived);
@@ -455,7 +450,7 @@ pub fn tune(
     }
     let solver =
         NelderMead::new(simplex).with_sd_tolerance(1e-6).map_err(|e| TuneError::Optimiser(e.to_string()))?;
-    let result = Executor::new(problem, solver)
+    let mut result = Executor::new(problem, solver)
         .configure(|s| s.max_iters(options.max_iterations))
         .run()
         .map_err(|e| TuneError::Optimiser(e.to_string()))?;
@@ -463,7 +458,8 @@ pub fn tune(
     let best = state.best_param.clone().unwrap_or(origin);
     let iterations = state.iter;
     let params = params_at(&start, &best);
-    let problem = Problem::new(runs, platform, start, options);
+    // the executor hands the problem back, its runs already filtered
+    let problem = result.problem.take_problem().expect("the executor keeps its problem");
     let (e, pen) = problem.parts(&params)?;
     // Nelder–Mead only ever keeps better points, but the start is a vertex it may have left.
     if e + pen > e0 + p0 {

@@ -17,14 +17,9 @@ pub fn max_abs(values: &[f64]) -> f64 {
 
 /// The `q`-quantile (0 ≤ q ≤ 1) with linear interpolation between order statistics
 /// (the definition numpy and MATLAB's `quantile` default to for `q` in [0, 1]: index `q·(n-1)`).
-/// `NaN` for an empty slice. Sorts a copy; NaNs sort last.
+/// `NaN` for an empty slice. Works on a copy; NaNs order last.
 pub fn quantile(values: &[f64], q: f64) -> f64 {
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    quantile_sorted(&sorted, q)
+    quantile_in_place(&mut values.to_vec(), q)
 }
 
 /// [`quantile`] of `values`, reordering them in place: the one or two order statistics it needs

@@ -254,7 +254,7 @@ struct Work {
 }
 
 impl Work {
-    fn new(variables: usize, checkpoint_rows: usize) -> Self {
+    fn new(variables: usize) -> Self {
         Work {
             signal: DVector::zeros(ND),
             input: DVector::zeros(NU),
@@ -262,8 +262,8 @@ impl Work {
             state_term: DVector::zeros(NX),
             linear_sum: DVector::zeros(variables),
             linear_term: DVector::zeros(variables),
-            free_sum: DVector::zeros(checkpoint_rows),
-            free_term: DVector::zeros(checkpoint_rows),
+            free_sum: DVector::zeros(CHECKPOINT_ROWS),
+            free_term: DVector::zeros(CHECKPOINT_ROWS),
         }
     }
 }
@@ -446,7 +446,7 @@ impl MpcCueing {
             nvar,
             state: DVector::zeros(NX),
             input: [0.0; 6],
-            work: Work::new(nvar - 1, CHECKPOINT_ROWS),
+            work: Work::new(nvar - 1),
             feedthrough,
             // solve on the first sample
             since_update: f64::INFINITY,
