@@ -6,7 +6,7 @@ use crate::error::VehicleError;
 use crate::hull::HullParams;
 use crate::loads::{EngineParams, GunParams};
 use crate::running_gear::{
-    HullWheelParams, RoadWheelStationParams, SprocketParams, TensionerParams, TrackParams,
+    HullWheelParams, RoadWheelStationParams, SprocketParams, TensionerParams, TopRunParams, TrackParams,
 };
 
 /// Most road-wheel stations per side the simulation supports (fixed-capacity arrays).
@@ -39,6 +39,9 @@ pub struct VehicleParams {
     pub sprocket: SprocketParams,
     /// The idler's tensioner (the idler is the hull wheel at the other end).
     pub tensioner: TensionerParams,
+    /// The track's top run as a vibrating string, where it runs free between the hull wheels (no
+    /// support rollers); left out, it moves with the hull.
+    pub top_run: Option<TopRunParams>,
     /// The main gun, if any (needed for `Event::Fire`).
     pub gun: Option<GunParams>,
     /// Engine vibration, if modelled.
@@ -87,6 +90,9 @@ impl VehicleParams {
             ));
         }
         self.tensioner.validate()?;
+        if let Some(t) = &self.top_run {
+            t.validate()?;
+        }
         if let Some(g) = &self.gun {
             g.validate()?;
         }

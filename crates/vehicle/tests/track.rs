@@ -95,10 +95,14 @@ fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
 }
 
 /// With every damper off and no grip (so no controller does work), the M113 coasting over a
-/// rough two-track road with its belt tensioned and the shoes' excitation on keeps its mechanical
-/// energy (kinetic, gravitational, torsion bars, stops, pads, the belt's V(L)) up to the
-/// first-order integrator's bounded error, which halves with the step: a force missing from the
-/// energy, or an energy missing from the forces, would not.
+/// rough two-track road with its belt tensioned, its free top runs vibrating and the shoes'
+/// excitation on keeps its mechanical energy (kinetic, gravitational, torsion bars, stops, pads,
+/// the belt's V(L), the top runs' motion) up to the first-order integrator's error, which halves
+/// with the step: a force missing from the energy, or an energy missing from the forces, would
+/// not. The shoes drive the undamped top runs near their resonance, and the energy flowing into
+/// them leaves the integrator's first-order error growing with it (48 J at 0.1 ms); with that
+/// first-order part taken out (Richardson: twice the error at half the step less the error at the
+/// step, at the same instants) what is left must be below 2e-5 of the kinetic energy.
 #[test]
 fn energy_is_conserved_with_the_belt_and_the_shoes() {
     let mut v = m113_without_engine();
@@ -109,28 +113,46 @@ fn energy_is_conserved_with_the_belt_and_the_shoes() {
     v.track.pad_damping = 0.0;
     v.track.traction_coefficient = 0.0;
     v.tensioner.damping = 0.0;
+    if let Some(top_run) = &mut v.top_run {
+        top_run.damping_ratio = 0.0;
+    }
     // the same line on both tracks: no roll or yaw, which the (work-doing) yaw control would meet
     let one = common::rough_road(v.track.gauge, 120.0, 256e-6, None);
     let ground = terrain::Profile { gauge: one.gauge, left: one.left.clone(), right: one.left };
     let kinetic = 0.5 * presets::m113().total_mass() * 16.0;
+    // the energy's error every 10 ms
     let drift = |dt: f64| {
         let mut sim =
             Simulation::new(v.clone(), ground.clone(), Manoeuvre::constant(4.0), Vec::new(), dt).unwrap();
         let e0 = sim.energy();
-        let (mut worst, mut tension_swing): (f64, f64) = (0.0, 0.0);
+        let mut errors = Vec::new();
+        let mut tension_swing: f64 = 0.0;
         let t0 = sim.track_tension()[0];
-        for _ in 0..(6.0 / dt) as usize {
+        let per_sample = (0.01 / dt).round() as usize;
+        for step in 1..=(6.0 / dt).round() as usize {
             sim.step().unwrap();
-            worst = worst.max((sim.energy() - e0).abs());
+            if step % per_sample == 0 {
+                errors.push(sim.energy() - e0);
+            }
             tension_swing = tension_swing.max((sim.track_tension()[0] - t0).abs());
         }
         assert!(sim.sample().s > 20.0, "coasted only {} m", sim.sample().s);
         assert!(tension_swing > 500.0, "the belt's tension hardly moved: {tension_swing} N");
-        worst
+        errors
     };
-    let (coarse, fine) = (drift(2e-4), drift(1e-4));
-    assert!(fine < 0.6 * coarse, "energy error {coarse} J at 0.2 ms, {fine} J at 0.1 ms: not the step's");
-    assert!(fine < 2e-5 * kinetic, "energy strayed by {fine} J (kinetic {kinetic} J)");
+    let (coarse, fine) = (drift(1e-4), drift(5e-5));
+    let worst = |e: &[f64]| e.iter().fold(0.0f64, |w, x| w.max(x.abs()));
+    let (coarse_worst, fine_worst) = (worst(&coarse), worst(&fine));
+    assert!(
+        fine_worst < 0.6 * coarse_worst,
+        "energy error {coarse_worst} J at 0.1 ms, {fine_worst} J at 0.05 ms: not the step's"
+    );
+    let left: Vec<f64> = fine.iter().zip(&coarse).map(|(f, c)| 2.0 * f - c).collect();
+    let left = worst(&left);
+    assert!(
+        left < 2e-5 * kinetic,
+        "energy strayed by {left} J beyond the step's first order (kinetic {kinetic} J)"
+    );
 }
 
 /// The seat's vertical specific force on flat ground, sampled every `dt` over `seconds` after a

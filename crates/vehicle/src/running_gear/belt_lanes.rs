@@ -145,9 +145,11 @@ impl BeltLanes {
     }
 
     /// The belts' tension at the arm angles `arms` (wheel centres and arm rates from the arm pass
-    /// `arm`), the track moved `s` (m) round at `v` (m/s); subtracts each arm's belt torque, as a
-    /// vertical force on the wheel, from the arm pass's `on_wheel`.
+    /// `arm`), the track moved `s` (m) round at `v` (m/s), each loop lengthened by `extra` (m, and
+    /// its rate in m/s: the free top run's shape); subtracts each arm's belt torque, as a vertical
+    /// force on the wheel, from the arm pass's `on_wheel`.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub fn load<V: Lanes>(
         &self,
         token: V::Token,
@@ -155,6 +157,7 @@ impl BeltLanes {
         arm: &mut ArmPass,
         sags: &Sags,
         v: f64,
+        extra: &[(f64, f64); 2],
         pass: &mut BeltPass,
     ) -> [BeltLoad; 2] {
         let sags = &sags.0;
@@ -204,7 +207,8 @@ impl BeltLanes {
         let mut loads = [BeltLoad::default(); 2];
         let mut per_sag = [[0.0; 2]; 2];
         for k in 0..2 {
-            loads[k].stretch = stretch[k] + ends[k].piece + ends[2 + k].piece - self.sides[k].rest_offset;
+            loads[k].stretch =
+                stretch[k] + ends[k].piece + ends[2 + k].piece - self.sides[k].rest_offset + extra[k].0;
             per_sag[k] = [ends[k].turn, -ends[2 + k].turn];
         }
 
@@ -245,7 +249,7 @@ impl BeltLanes {
         let mut tension = [0.0; 2];
         for k in 0..2 {
             let slope = per_sag[k][0] * sags[k][0].1 + per_sag[k][1] * sags[k][1].1;
-            let rate = slope * v + rate[k].to_array().iter().sum::<f64>();
+            let rate = slope * v + rate[k].to_array().iter().sum::<f64>() + extra[k].1;
             tension[k] = self.sides[k].tension(loads[k].stretch, rate);
             loads[k].tension = tension[k];
             loads[k].along_path = -tension[k] * slope;
@@ -439,6 +443,7 @@ mod tests {
                     &mut lanes_arm,
                     &lanes.sags(s),
                     v,
+                    &[(0.0, 0.0); 2],
                     &mut BeltPass::default(),
                 );
                 let on_lanes = lanes_arm.on_wheel;
@@ -453,6 +458,7 @@ mod tests {
                         &mut sse_arm,
                         &lanes.sags(s),
                         v,
+                        &[(0.0, 0.0); 2],
                         &mut BeltPass::default(),
                     );
                     assert_eq!((sse, sse_arm.on_wheel), (loads, on_lanes));
@@ -471,7 +477,15 @@ mod tests {
                         s: f64,
                         v: f64,
                     ) -> [BeltLoad; 2] {
-                        lanes.load::<Avx4>(token, arms, arm, &lanes.sags(s), v, &mut BeltPass::default())
+                        lanes.load::<Avx4>(
+                            token,
+                            arms,
+                            arm,
+                            &lanes.sags(s),
+                            v,
+                            &[(0.0, 0.0); 2],
+                            &mut BeltPass::default(),
+                        )
                     }
                 }
                 let mut on_scalar = arm.on_wheel;

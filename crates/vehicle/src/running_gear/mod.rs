@@ -1,6 +1,6 @@
 //! Running gear: road-wheel stations (trailing arm, torsion bar, damper, stops), the track (its
 //! contact with the ground on the rolling envelope, the tensioned belt, the shoes' pitch
-//! excitation), the idler on its tensioner and the drive sprocket.
+//! excitation, the free top run's string modes), the idler on its tensioner and the drive sprocket.
 
 pub(crate) mod belt_lanes;
 pub mod idler;
@@ -9,6 +9,7 @@ pub(crate) mod road_wheels;
 pub mod shoes;
 pub mod sprocket;
 pub mod tensioner;
+pub mod top_run;
 pub(crate) mod track_belt;
 pub mod track_contact;
 
@@ -16,4 +17,5 @@ pub use idler::HullWheelParams;
 pub use road_wheel_station::{DamperParams, RoadWheelStationParams, StopParams};
 pub use sprocket::{SprocketParams, TrackEnd};
 pub use tensioner::TensionerParams;
+pub use top_run::TopRunParams;
 pub use track_contact::TrackParams;

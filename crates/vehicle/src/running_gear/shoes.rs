@@ -118,14 +118,28 @@ impl PolygonEffect {
     /// [`Self::departure_sag`] from the shoes' phase `wave` (its sine and cosine), turned by each
     /// wheel's own.
     #[inline(always)]
-    pub fn departure_sag_at(&self, (sin_s, cos_s): (f64, f64)) -> [(f64, f64); 2] {
+    pub fn departure_sag_at(&self, wave: (f64, f64)) -> [(f64, f64); 2] {
         std::array::from_fn(|k| {
-            let (sin_p, cos_p) = self.phase[k];
-            let sin = sin_s * cos_p + cos_s * sin_p;
-            let cos = cos_s * cos_p - sin_s * sin_p;
-            (self.sag[k] * 0.5 * (1.0 - cos), self.sag[k] * 0.5 * self.wavenumber * sin)
+            let (sag, slope, _) = chordal_sag(self.sag[k], self.wavenumber, turned(wave, self.phase[k]));
+            (sag, slope)
         })
     }
+}
+
+/// How far inside its pitch circle a span leaves a polygon of chordal sag `sag` (m), ½δ(1 − cos θ),
+/// with its first and second derivatives along the track (1, 1/m), at the shoes' phase θ there
+/// (its sine and cosine) on a track of `wavenumber` 2π/p (rad/m). The free top run's ends move so
+/// too (`top_run.rs`).
+#[inline(always)]
+pub(crate) fn chordal_sag(sag: f64, wavenumber: f64, (sin, cos): (f64, f64)) -> (f64, f64, f64) {
+    let half = sag * 0.5;
+    (half * (1.0 - cos), half * wavenumber * sin, half * wavenumber * wavenumber * cos)
+}
+
+/// The phase `wave` (sine, cosine) turned on by `by` (sine, cosine).
+#[inline(always)]
+pub(crate) fn turned((sin_s, cos_s): (f64, f64), (sin_p, cos_p): (f64, f64)) -> (f64, f64) {
+    (sin_s * cos_p + cos_s * sin_p, cos_s * cos_p - sin_s * sin_p)
 }
 
 #[cfg(test)]

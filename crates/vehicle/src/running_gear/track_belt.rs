@@ -68,7 +68,7 @@ pub(crate) struct BeltSide {
     pub(super) arm: [f64; MAX_STATIONS_PER_SIDE],
     /// Per span (front wheel → first road wheel, …, last road wheel → rear wheel) at design: unit
     /// direction and length.
-    pub(super) design_direction: [(f64, f64); PULLEYS - 1],
+    pub(crate) design_direction: [(f64, f64); PULLEYS - 1],
     pub(super) design_length: [f64; PULLEYS - 1],
     /// m, the loop's length at rest on level ground less its design length: the tensioner is set
     /// to its preload there.

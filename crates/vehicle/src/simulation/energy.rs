@@ -1,4 +1,5 @@
-//! The model's mechanical energy (kinetic, gravitational, torsion bars, stops, pads, belts): a
+//! The model's mechanical energy (kinetic, gravitational, torsion bars, stops, pads, belts, the
+//! free top runs' vibration): a
 //! diagnostic for the integration, constant with dampers and driving forces off.
 
 use nalgebra::Vector3;
@@ -36,12 +37,33 @@ impl Model {
                 e += pads;
             }
         }
-        for belt in &self.belts.sides {
+        let v_fwd = st.vel.x * ex + st.vel.y * ey;
+        let gravity = r.transpose() * Vector3::new(0.0, 0.0, -GRAVITY);
+        let hull_velocity = r.transpose() * st.vel;
+        let (top_ends, top_run_stretch) = self.top_run_shapes(st, v_fwd);
+        for (k, belt) in self.belts.sides.iter().enumerate() {
             let cos = &arms.cos[belt.first_wheel..belt.first_wheel + belt.wheels];
             let sin = &arms.sin[belt.first_wheel..belt.first_wheel + belt.wheels];
             let mut gradient = [0.0; MAX_STATIONS_PER_SIDE];
             let sags = belt.polygon.map_or([(0.0, 0.0); 2], |p| p.departure_sag(st.s));
-            e += belt.energy(belt.stretch(cos, sin, [sags[0].0, sags[1].0], &mut gradient).0);
+            let mut stretch = belt.stretch(cos, sin, [sags[0].0, sags[1].0], &mut gradient).0;
+            if let Some(run) = &self.top_runs[k] {
+                let ends = top_ends[k];
+                stretch += top_run_stretch[k].0;
+                let n = Vector3::new(run.normal.0, 0.0, run.normal.1);
+                let start = Vector3::new(run.start.0, run.y, run.start.1);
+                let along = Vector3::new(run.direction.0, 0.0, run.direction.1);
+                let normal_velocity = |p: Vector3<f64>| (hull_velocity + st.omega.cross(&p)).dot(&n);
+                let ends_velocity = (normal_velocity(start), normal_velocity(start + along * run.length));
+                e += run.energy(&st.top_q[k], &st.top_qd[k], &ends, v_fwd, ends_velocity, gravity.dot(&n));
+                // the displaced mass's motion with the hull frame's rotation: ρ∫v_h·(ω × n)·w
+                let [w, _, xw, _] = run.displacement_moments(&st.top_q[k], &st.top_qd[k], &ends, v_fwd);
+                let turning = st.omega.cross(&n);
+                let at_start = hull_velocity + st.omega.cross(&start);
+                e += run.mass_per_length
+                    * (at_start.dot(&turning) * w + st.omega.cross(&along).dot(&turning) * xw);
+            }
+            e += belt.energy(stretch);
         }
         e
     }

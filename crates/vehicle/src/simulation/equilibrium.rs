@@ -12,6 +12,10 @@ use crate::hull::{euler_zyx, quaternion_from_euler, rotation};
 use crate::manoeuvre::Manoeuvre;
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE, MAX_WHEELS};
 use crate::running_gear::road_wheels::Arms;
+use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
+
+/// Rounds of the static equilibrium and the top runs' sag on each other.
+const TOP_RUN_SETTLING_ROUNDS: usize = 6;
 
 /// Sweeps of the SVD that fits the plane under the wheels (a few wheels by three unknowns
 /// converges in tens).
@@ -64,24 +68,75 @@ impl Model {
         Ok(())
     }
 
+    /// Puts each free top run of `st` in its static sag under the hull's attitude and the belt's
+    /// tension there (which the sag's own stretch moves a little: a few rounds).
+    fn settle_top_runs(&self, st: &mut State, arms: &mut Arms) {
+        if !self.has_top_runs {
+            return;
+        }
+        let r = rotation(&st.quat);
+        // at rest the hull's specific force is gravity's reaction
+        let at_rest = r.transpose() * Vector3::new(0.0, 0.0, GRAVITY);
+        for _ in 0..4 {
+            let mut rates = Rates::default();
+            self.evaluate_with(0.0, 0.0, st, arms, &mut rates, false);
+            for (k, run) in self.top_runs.iter().enumerate() {
+                if let Some(run) = run {
+                    let specific = at_rest.x * run.normal.0 + at_rest.z * run.normal.1;
+                    st.top_q[k] = run.static_sag(rates.belt[k].tension, specific);
+                }
+            }
+        }
+    }
+
     /// The static equilibrium at s = 0 (hull height, roll, pitch, wheel heights), moving at the
     /// profile's initial speed. With the shoes' joint dips (whose V at each joint is a kink Newton's
     /// method can stall on) it is found first on the smooth track, then from there with the dips;
     /// where that second solve stalls (a wheel on the edge of lift-off over a joint), the run
     /// starts from the smooth track's equilibrium, off by at most a dip's depth (< 1 mm) at a wheel.
+    ///
+    /// A free top run hangs in its static sag, which its stretch of the loop and so the tension
+    /// depend on: the equilibrium is found again with the sag of the one before until they agree.
     pub fn equilibrium(&self) -> Result<(State, Arms), VehicleError> {
+        let mut sag = self.top_runs_at_rest();
+        let mut found = self.equilibrium_sagged(&sag)?;
+        if !self.has_top_runs {
+            return Ok(found);
+        }
+        for _ in 0..TOP_RUN_SETTLING_ROUNDS {
+            let (mut st, mut arms) = found;
+            self.settle_top_runs(&mut st, &mut arms);
+            let moved = (0..2)
+                .flat_map(|k| (0..TOP_RUN_MAX_MODES).map(move |m| (k, m)))
+                .map(|(k, m)| (st.top_q[k][m] - sag[k][m]).abs())
+                .fold(0.0, f64::max);
+            sag = st.top_q;
+            found = self.equilibrium_sagged(&sag)?;
+            if moved < 1e-12 {
+                break;
+            }
+        }
+        Ok(found)
+    }
+
+    /// [`Self::equilibrium`] with the top runs hanging in the sag `sag`.
+    fn equilibrium_sagged(&self, sag: &[[f64; TOP_RUN_MAX_MODES]; 2]) -> Result<(State, Arms), VehicleError> {
         if !self.road_wheels.has_joint_dips() {
-            return self.equilibrium_from(None);
+            return self.equilibrium_from(None, sag);
         }
         let mut smooth = self.clone();
         smooth.road_wheels.drop_joint_dips();
-        let (start, arms) = smooth.equilibrium_from(None)?;
-        Ok(self.equilibrium_from(Some(&start)).unwrap_or((start, arms)))
+        let (start, arms) = smooth.equilibrium_from(None, sag)?;
+        Ok(self.equilibrium_from(Some(&start), sag).unwrap_or((start, arms)))
     }
 
-    /// [`Self::equilibrium`] from the hull pose and wheel heights of `start`, or from the ground's
-    /// plane under the wheels.
-    fn equilibrium_from(&self, start: Option<&State>) -> Result<(State, Arms), VehicleError> {
+    /// [`Self::equilibrium_sagged`] from the hull pose and wheel heights of `start`, or from the
+    /// ground's plane under the wheels.
+    fn equilibrium_from(
+        &self,
+        start: Option<&State>,
+        sag: &[[f64; TOP_RUN_MAX_MODES]; 2],
+    ) -> Result<(State, Arms), VehicleError> {
         let n = self.n();
         let v0 = self.drivetrain.manoeuvre.speed.at(0.0);
         // guess: hull on the least-squares plane through the ground under the nominal wheels
@@ -141,6 +196,8 @@ impl Model {
                 s: 0.0,
                 s_ref: 0.0,
                 v_cmd: v0,
+                top_q: *sag,
+                top_qd: [[0.0; TOP_RUN_MAX_MODES]; 2],
             };
             for i in 0..n {
                 st.wheel_z[i] = u[3 + i];

@@ -10,11 +10,15 @@ use numerics::lanes::Lanes;
 use super::lanes::LaneWork;
 use super::model::Model;
 use super::state::{Rates, State};
+use super::top_runs::HullFrame;
 use crate::drivetrain::Drivetrain;
 use crate::hull::{heading, rotation};
 use crate::params::GRAVITY;
 use crate::running_gear::road_wheels::{Arms, HullPose};
 use crate::running_gear::track_contact::ContactSums;
+
+/// No free top run: nothing added to the loops' length.
+const NO_TOP_RUN_STRETCH: [(f64, f64); 2] = [(0.0, 0.0); 2];
 
 /// [`Model::road_wheel_forces_lanes`] as [`LaneWork`].
 pub(super) struct RoadWheelForces<'a> {
@@ -22,6 +26,8 @@ pub(super) struct RoadWheelForces<'a> {
     hull: &'a HullPose,
     st: &'a State,
     arms: &'a mut Arms,
+    /// m and m/s, what the top runs' shapes add to each loop's length, and its rate.
+    top_run_stretch: &'a [(f64, f64); 2],
     out: &'a mut Rates,
 }
 
@@ -29,7 +35,14 @@ impl LaneWork for RoadWheelForces<'_> {
     type Output = ([f64; 3], ContactSums<f64>);
     #[inline(always)]
     fn run<V: Lanes>(self, token: V::Token) -> Self::Output {
-        self.model.road_wheel_forces_lanes::<V>(token, self.hull, self.st, self.arms, self.out)
+        self.model.road_wheel_forces_lanes::<V>(
+            token,
+            self.hull,
+            self.st,
+            self.arms,
+            self.top_run_stretch,
+            self.out,
+        )
     }
 }
 
@@ -44,6 +57,7 @@ impl Model {
         hull: &HullPose,
         st: &State,
         arms: &mut Arms,
+        top_run_stretch: &[(f64, f64); 2],
         out: &mut Rates,
     ) -> ([f64; 3], ContactSums<f64>) {
         let rw = &self.road_wheels;
@@ -63,7 +77,8 @@ impl Model {
         }
         // after the envelope look-ups, which do not need it: their loads wait on memory while the
         // belt's square roots and divisions run
-        out.belt = self.belts.load::<V>(token, arms, pass, &sags, hull.v_fwd, &mut out.belt_pass);
+        out.belt =
+            self.belts.load::<V>(token, arms, pass, &sags, hull.v_fwd, top_run_stretch, &mut out.belt_pass);
         rw.contact_pass::<V>(
             token,
             hull,
@@ -120,8 +135,12 @@ impl Model {
             s: st.s,
             v_fwd,
         };
+        // the free top runs' shapes, and the hull's accelerations they start from: the previous
+        // evaluation's (none of it where there are none)
+        let top_runs = self.has_top_runs.then(|| (self.top_run_shapes(st, v_fwd), (out.accel, out.alpha)));
+        let top_run_stretch = top_runs.as_ref().map_or(&NO_TOP_RUN_STRETCH, |((_, stretch), _)| stretch);
         let (hull_force, mut contacts) =
-            self.lanes.run(RoadWheelForces { model: self, hull: &hull, st, arms, out });
+            self.lanes.run(RoadWheelForces { model: self, hull: &hull, st, arms, top_run_stretch, out });
         let mut force = Vector3::new(0.0, 0.0, -self.hull_mass * GRAVITY + hull_force[0]);
         let mut moment = Vector3::new(hull_force[1], hull_force[2], 0.0);
         let pad = &self.track;
@@ -180,11 +199,34 @@ impl Model {
         ground.x += along * ex;
         ground.y += along * ey;
 
-        out.ground_total = ground;
-        out.accel = force.component_mul(&self.inv_masses);
         let moment_body = r.transpose() * moment + moment_hull;
         let spin = self.inertia * st.omega;
-        out.alpha = self.inertia_inv * (moment_body - st.omega.cross(&spin));
+        let gyroscopic = st.omega.cross(&spin);
+        out.accel = force.component_mul(&self.inv_masses);
+        out.alpha = self.inertia_inv * (moment_body - gyroscopic);
+        if let Some(((top_ends, _), lagged)) = &top_runs {
+            let hull = HullFrame { r: &r, heading: (ex, ey), v_fwd, omega: &st.omega };
+            if loads {
+                // the top runs and the hull accelerate each other
+                let solved = self.couple_top_runs(
+                    st,
+                    &hull,
+                    *lagged,
+                    (&force, &moment_body, &gyroscopic),
+                    top_ends,
+                    out,
+                );
+                (out.accel, out.alpha) = (solved.0, solved.1);
+                ground.x += solved.2 * ex;
+                ground.y += solved.2 * ey;
+            } else {
+                // the static equilibrium and the modal analysis, without loads, leave the top
+                // runs in their sag, where their weight's moment alone reaches the hull
+                let weight = self.top_runs_weight_moment(st, &hull, top_ends);
+                out.alpha = self.inertia_inv * (moment_body + weight - gyroscopic);
+            }
+        }
+        out.ground_total = ground;
         out.s_dot = v_fwd;
         out.heading = (ex, ey);
         out.v_cmd_dot = v_cmd_dot;

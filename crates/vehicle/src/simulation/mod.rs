@@ -25,7 +25,8 @@
 //! its building), `forces` (one force evaluation), `lanes` (the instruction sets the road-wheel
 //! passes run on), `equilibrium` (the static start, the belts' rest length, the stability
 //! angles), `reference` (the model as an ODE for [`Integrator::Rk4`]), `checks` (what ends a
-//! run), `energy`, `sample` (what a run reports). The force laws live with the physical parts:
+//! run), `energy`, `sample` (what a run reports), `top_runs` (the free top runs and the hull
+//! accelerating each other). The force laws live with the physical parts:
 //! `crate::running_gear` (stations, pads, belt, tensioner, shoes, the idler's and sprocket's
 //! contact), `crate::drivetrain` (the speed and steering controllers), `crate::loads`.
 
@@ -41,6 +42,7 @@ mod settings;
 mod state;
 #[cfg(test)]
 mod test_runs;
+mod top_runs;
 
 use crate::driver::{DriverInput, RELOAD_TIME};
 use crate::error::VehicleError;
@@ -244,10 +246,20 @@ impl Simulation {
                 st.s_ref += st.v_cmd * dt;
                 st.pos += st.vel * dt;
                 st.quat = rotate_by_body_vector(&st.quat, &(st.omega * dt));
+                if self.model.has_top_runs {
+                    for (k, run) in self.model.top_runs.iter().enumerate() {
+                        if let Some(run) = run {
+                            for m in 0..run.modes {
+                                st.top_qd[k][m] += ra.top_qdd[k][m] * dt;
+                                st.top_q[k][m] += st.top_qd[k][m] * dt;
+                            }
+                        }
+                    }
+                }
             }
             Integrator::Rk4 => {
                 let t0 = self.time();
-                let system = Reference { model: &self.model, step: (t0, t1) };
+                let system = Reference { model: &self.model, step: (t0, t1), start: &self.rates };
                 let mut y = self.state.as_vector();
                 <numerics::ode::Rk4 as numerics::ode::FixedStepIntegrator>::step(&system, t0, &mut y, dt);
                 self.state = State::from_vector(&y);

@@ -21,6 +21,7 @@ use crate::running_gear::belt_lanes::BeltLanes;
 use crate::running_gear::idler::HullWheel;
 use crate::running_gear::road_wheels::{Arms, RoadWheels};
 use crate::running_gear::shoes::PolygonEffect;
+use crate::running_gear::top_run::{TopRun, TopRunEnds, TOP_RUN_MAX_MODES};
 use crate::running_gear::track_belt::{tangent, BeltGeometry, BeltSide};
 use crate::running_gear::{HullWheelParams, RoadWheelStationParams, TrackEnd, TrackParams};
 
@@ -52,6 +53,11 @@ pub(crate) struct Model {
     pub(super) envelopes: Vec<terrain::RollingEnvelope>,
     /// The tracks as belts, left and right, on the road wheels' lanes.
     pub(super) belts: BeltLanes,
+    /// The free top runs' string modes, left and right (none where the vehicle has no `top_run`;
+    /// boxed, so that a model without them stays as compact as it was).
+    pub(super) top_runs: [Option<Box<TopRun>>; 2],
+    /// Whether either side has one.
+    pub(super) has_top_runs: bool,
     pub(super) gun: Option<crate::loads::GunParams>,
     /// rad, the hull's static stability angles in roll and pitch (the tilt that puts the centre of
     /// mass over the track's edge or over the front or rear hull wheel), and the sines the step's
@@ -262,6 +268,57 @@ fn belt_side(
     belt
 }
 
+/// One side's free top run over its belt `belt`, on the left side or the right, hull points
+/// relative to the centre of mass `com`; with the polygons at its ends when `shoes`.
+fn top_run(
+    vehicle: &VehicleParams,
+    belt: &BeltSide,
+    left: bool,
+    com: &Vector3<f64>,
+    shoes: bool,
+) -> Option<Box<TopRun>> {
+    let params = vehicle.top_run.as_ref()?;
+    let track = &vehicle.track;
+    let half = 0.5 * track.shoe_thickness;
+    let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
+    let (front, rear) = ((f.x - com.x, f.z - com.z), (b.x - com.x, b.z - com.z));
+    let (fr, br) = (f.radius + half, b.radius + half);
+    let y = if left { 0.5 } else { -0.5 } * track.gauge - com.y;
+    let mut run =
+        TopRun::new(params, (rear, br), (front, fr), y, track.mass_per_length(), belt.design_tension);
+    if shoes {
+        let pitch = track.shoe_pitch;
+        let front_is_sprocket = vehicle.sprocket.end == TrackEnd::Front;
+        let pitches = |hw: &HullWheelParams, is_sprocket: bool| {
+            if is_sprocket {
+                vehicle.sprocket.teeth as f64
+            } else {
+                2.0 * std::f64::consts::PI * (hw.radius + half) / pitch
+            }
+        };
+        let sag = |r: f64, n: f64| r * (1.0 - (std::f64::consts::PI / n).cos());
+        // the wrap from the top run round the front wheel to the first span, clockwise
+        let turn = |arriving: (f64, f64), leaving: (f64, f64)| {
+            let mut t = arriving.1.atan2(arriving.0) - leaving.1.atan2(leaving.0);
+            while t < 0.0 {
+                t += 2.0 * std::f64::consts::PI;
+            }
+            t
+        };
+        let front_wrap = fr * turn(run.direction, belt.design_direction[0]);
+        // a point of the track reaches the lower span's departure a wrap after the top run's
+        // arrival, and that a top run after its departure from the rear wheel: the ends' phases in
+        // pitches from the sprocket's lower span (`PolygonEffect`'s phase 0)
+        let phase = numerics::trig::sin_cos_turns;
+        run.ends = Some(TopRunEnds {
+            sag: [sag(br, pitches(b, !front_is_sprocket)), sag(fr, pitches(f, front_is_sprocket))],
+            phase: [phase((front_wrap + run.length) / pitch), phase(front_wrap / pitch)],
+            wavenumber: 2.0 * std::f64::consts::PI / pitch,
+        });
+    }
+    Some(Box::new(run))
+}
+
 impl Model {
     /// The model of `vehicle` on `terrain`, stepped as `settings` say.
     pub fn new(
@@ -309,6 +366,7 @@ impl Model {
             belt_side(vehicle, side, first_wheel, &com, settings.shoe_excitation)
         });
         fit_free_arm_angles(&mut wheels, &belts, hull_mass * GRAVITY, vehicle.stations.len())?;
+        let top_runs = [0, 1].map(|k| top_run(vehicle, &belts[k], k == 0, &com, settings.shoe_excitation));
         let unsprung: f64 = wheels.iter().map(|w| w.unsprung_mass).sum();
         let inertia = mass.inertia;
         let inertia_inv =
@@ -394,11 +452,18 @@ impl Model {
             drivetrain: Drivetrain::new(manoeuvre),
             envelopes,
             belts: BeltLanes::new(belts),
+            has_top_runs: top_runs.iter().any(Option::is_some),
+            top_runs,
             gun: vehicle.gun,
             stability: [std::f64::consts::FRAC_PI_2; 2],
             sin_stability: [1.0; 2],
             com,
         })
+    }
+
+    /// The top runs' modal coordinates at rest: each its static sag (zero without one).
+    pub(super) fn top_runs_at_rest(&self) -> [[f64; TOP_RUN_MAX_MODES]; 2] {
+        self.top_runs.each_ref().map(|run| run.as_ref().map_or([0.0; TOP_RUN_MAX_MODES], |r| r.rest))
     }
 
     pub fn n(&self) -> usize {

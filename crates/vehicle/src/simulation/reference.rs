@@ -7,6 +7,7 @@ use nalgebra::{Quaternion, SVector};
 use super::model::Model;
 use super::state::{Rates, State, STATE_LEN};
 use crate::params::MAX_WHEELS;
+use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
 
 /// The model as an ODE for the reference integrator: exact arm geometry, loads averaged over the
 /// current step.
@@ -14,13 +15,16 @@ pub(super) struct Reference<'a> {
     pub(super) model: &'a Model,
     /// s, the step's start and end.
     pub(super) step: (f64, f64),
+    /// The evaluation at the step's start: the hull's accelerations the top runs feel in every
+    /// stage (as in the semi-implicit step, a step late).
+    pub(super) start: &'a Rates,
 }
 
 impl numerics::ode::OdeSystem<STATE_LEN> for Reference<'_> {
     fn derivative(&self, _stage_time: f64, y: &SVector<f64, STATE_LEN>) -> SVector<f64, STATE_LEN> {
         let st = State::from_vector(y);
         let mut arms = self.model.exact_arms(&st);
-        let mut rates = Rates::default();
+        let mut rates = *self.start;
         // the speed profile at the step's start and the pulses averaged over the step, for
         // every stage, as the semi-implicit scheme sees them
         let (t0, t1) = self.step;
@@ -42,6 +46,13 @@ impl numerics::ode::OdeSystem<STATE_LEN> for Reference<'_> {
         d[13 + 2 * MAX_WHEELS] = rates.s_dot;
         d[14 + 2 * MAX_WHEELS] = st.v_cmd;
         d[15 + 2 * MAX_WHEELS] = rates.v_cmd_dot;
+        let at = 16 + 2 * MAX_WHEELS;
+        for k in 0..2 {
+            for m in 0..TOP_RUN_MAX_MODES {
+                d[at + k * TOP_RUN_MAX_MODES + m] = st.top_qd[k][m];
+                d[at + (2 + k) * TOP_RUN_MAX_MODES + m] = rates.top_qdd[k][m];
+            }
+        }
         d
     }
 }

@@ -7,12 +7,16 @@ use nalgebra::{Quaternion, SVector, Vector3};
 use crate::params::MAX_WHEELS;
 use crate::running_gear::belt_lanes::BeltPass;
 use crate::running_gear::road_wheels::ArmPass;
+use crate::running_gear::top_run::{TopRunLoad, TOP_RUN_MAX_MODES};
 use crate::running_gear::track_belt::BeltLoad;
 
 /// Length of the packed state vector: position, attitude quaternion, velocity, angular
 /// velocity, the wheels' heights and vertical velocities, path distance, reference distance,
-/// commanded speed.
-pub(crate) const STATE_LEN: usize = 3 + 4 + 3 + 3 + 2 * MAX_WHEELS + 3;
+/// commanded speed, the top runs' modal coordinates and their rates.
+pub(crate) const STATE_LEN: usize = 3 + 4 + 3 + 3 + 2 * MAX_WHEELS + 3 + 4 * TOP_RUN_MAX_MODES;
+
+/// Where the top runs' modal coordinates start in the packed state (their rates follow).
+const TOP_RUN_AT: usize = 16 + 2 * MAX_WHEELS;
 
 /// What a step advances. The arm angles are not in it: they follow from the wheel heights.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +30,9 @@ pub(crate) struct State {
     pub s: f64,
     pub s_ref: f64,
     pub v_cmd: f64,
+    /// m and m/s, the top runs' modal coordinates (left, right; zero without a free top run).
+    pub top_q: [[f64; TOP_RUN_MAX_MODES]; 2],
+    pub top_qd: [[f64; TOP_RUN_MAX_MODES]; 2],
 }
 
 impl State {
@@ -45,6 +52,12 @@ impl State {
         y[13 + 2 * MAX_WHEELS] = self.s;
         y[14 + 2 * MAX_WHEELS] = self.s_ref;
         y[15 + 2 * MAX_WHEELS] = self.v_cmd;
+        for k in 0..2 {
+            for m in 0..TOP_RUN_MAX_MODES {
+                y[TOP_RUN_AT + k * TOP_RUN_MAX_MODES + m] = self.top_q[k][m];
+                y[TOP_RUN_AT + (2 + k) * TOP_RUN_MAX_MODES + m] = self.top_qd[k][m];
+            }
+        }
         y
     }
 
@@ -59,7 +72,15 @@ impl State {
             s: y[13 + 2 * MAX_WHEELS],
             s_ref: y[14 + 2 * MAX_WHEELS],
             v_cmd: y[15 + 2 * MAX_WHEELS],
+            top_q: [[0.0; TOP_RUN_MAX_MODES]; 2],
+            top_qd: [[0.0; TOP_RUN_MAX_MODES]; 2],
         };
+        for k in 0..2 {
+            for m in 0..TOP_RUN_MAX_MODES {
+                st.top_q[k][m] = y[TOP_RUN_AT + k * TOP_RUN_MAX_MODES + m];
+                st.top_qd[k][m] = y[TOP_RUN_AT + (2 + k) * TOP_RUN_MAX_MODES + m];
+            }
+        }
         for i in 0..MAX_WHEELS {
             st.wheel_z[i] = y[13 + i];
             st.wheel_vz[i] = y[13 + MAX_WHEELS + i];
@@ -99,6 +120,10 @@ pub(crate) struct Rates {
     pub(super) wheel_pass: ArmPass,
     pub(super) ground_z: [f64; MAX_WHEELS],
     pub(super) ground_slope: [f64; MAX_WHEELS],
+    /// The top runs' modal accelerations and what they do to the hull, left and right (last: a
+    /// vehicle without free top runs never reads them).
+    pub top_qdd: [[f64; TOP_RUN_MAX_MODES]; 2],
+    pub top_run: [TopRunLoad; 2],
 }
 
 impl Default for Rates {
@@ -116,6 +141,8 @@ impl Default for Rates {
             arms_within_swing_limit: true,
             overturned: false,
             belt: [BeltLoad::default(); 2],
+            top_qdd: [[0.0; TOP_RUN_MAX_MODES]; 2],
+            top_run: [TopRunLoad::default(); 2],
             belt_pass: BeltPass::default(),
             wheel_pass: ArmPass::default(),
             ground_z: [0.0; MAX_WHEELS],

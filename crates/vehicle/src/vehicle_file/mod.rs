@@ -5,7 +5,7 @@
 //! The keys are the fields of [`VehicleParams`] and its parts, read off their serde impls (see
 //! [`schema`]), so a field added to the structure is a key of the file with no change here.
 //! Every key is required; the only ones that may be left out are the `Option`s of the structure
-//! (`gun`, `engine`, a station's `damper` and `preload`): leaving the table (or key) out means
+//! (`gun`, `engine`, `top_run`, a station's `damper` and `preload`): leaving the table (or key) out means
 //! "none". There are no defaults.
 //!
 //! Every error is one line naming the file, the line and the key, checked in this order:
@@ -59,7 +59,8 @@ pub fn to_toml(params: &VehicleParams) -> String {
         .collect();
     let mut out = String::from(
         "# trackride vehicle file (docs/vehicle-presets.md). Every key is required; the optional\n\
-         # parts (gun, engine, a station's damper and preload) are left out when there are none.\n\
+         # parts (gun, engine, a free top run, a station's damper and preload) are left out when\n\
+         # there are none.\n\
          # SI units; hull frame: x forward, y left, z up.\n",
     );
     for (i, line) in body.lines().enumerate() {
@@ -202,6 +203,7 @@ fn unit(path: &str) -> Option<&'static str> {
         ("engine", "rpm") => "1/min",
         ("engine", "force_amplitude") => "N",
         ("engine", "moment_amplitude") => "N·m",
+        ("top_run", "damping_ratio") => "1, of every string mode",
         _ => return None,
     })
 }

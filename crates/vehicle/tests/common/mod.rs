@@ -54,6 +54,7 @@ pub fn symmetric(torsion_stiffness: f64, damper: Option<DamperParams>) -> Vehicl
         // a tensioner that holds no tension: the belt adds nothing
         tensioner: TensionerParams { stiffness: 1e-6, damping: 0.0, preload: 0.0, axis: [-1.0, 0.0] },
         gun: None,
+        top_run: None,
         engine: None,
     }
 }

@@ -5,7 +5,7 @@ use crate::hull::HullParams;
 use crate::loads::EngineParams;
 use crate::running_gear::{
     DamperParams, HullWheelParams, RoadWheelStationParams, SprocketParams, StopParams, TensionerParams,
-    TrackEnd, TrackParams,
+    TopRunParams, TrackEnd, TrackParams,
 };
 use crate::VehicleParams;
 
@@ -88,6 +88,10 @@ pub fn m113() -> VehicleParams {
         // at l = 0.5 m, less what the 63-shoe loop lets the idler back (measured in Chrono,
         // docs/scripts/chrono_m113/diagnostics)
         tensioner: TensionerParams { stiffness: 1e6, damping: 1.4e4, preload: 1.83e5, axis: [-1.0, 0.0] },
+        // Chrono's M113 has no support rollers: its top run hangs free. Nine string modes reach
+        // past 30 Hz (3.5 Hz apart); the damping ratio is the bound Chrono's spectra give
+        // (half-power widths of its top-run peaks within the 0.24 Hz resolution: ζ ≤ 0.02)
+        top_run: Some(TopRunParams { modes: 9, damping_ratio: 0.02 }),
         gun: None,
         engine: Some(EngineParams {
             mount: [-0.7, -0.5, 0.3],

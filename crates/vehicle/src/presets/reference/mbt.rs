@@ -99,6 +99,8 @@ pub fn mbt() -> VehicleParams {
         },
         sprocket: SprocketParams { end: TrackEnd::Rear, teeth: 12 },
         tensioner: TensionerParams { stiffness: 2e6, damping: 3e4, preload: 6e4, axis: [1.0, 0.0] },
+        // its top run rests on support rollers
+        top_run: None,
         gun: Some(GunParams {
             turret_axis: [0.3, 0.0, 0.8],
             trunnion_offset: [0.7, 0.0, 0.0],
