@@ -85,7 +85,7 @@ impl PolygonEffect {
     /// For a track of `pitch` (m) round the front and rear hull wheels of pitch radii `radius`
     /// (m) with `pitches` shoe pitches round each, and a top run `top_run` (m) between them.
     pub fn new(pitch: f64, radius: [f64; 2], pitches: [f64; 2], top_run: f64) -> Self {
-        let sag = |k: usize| radius[k] * (1.0 - (std::f64::consts::PI / pitches[k]).cos());
+        let sag = |k: usize| chord_sag(radius[k], pitches[k]);
         let turns = top_run / pitch;
         let phase = 2.0 * std::f64::consts::PI * (turns - turns.floor());
         PolygonEffect {
@@ -124,6 +124,12 @@ impl PolygonEffect {
             (sag, slope)
         })
     }
+}
+
+/// m, the chordal sag R(1 − cos(π/N)) of a shoe pitch round a wheel of pitch radius `radius` (m)
+/// with `pitches` shoe pitches round it.
+pub(crate) fn chord_sag(radius: f64, pitches: f64) -> f64 {
+    radius * (1.0 - (std::f64::consts::PI / pitches).cos())
 }
 
 /// How far inside its pitch circle a span leaves a polygon of chordal sag `sag` (m), ½δ(1 − cos θ),

@@ -407,8 +407,11 @@ impl TopRun {
     }
 
     /// J, the run's share of the kinetic and gravitational energy (the belt's potential takes its
-    /// stretch): ρ∫(v_h·n)ẇ + ½ρ∫ẇ² − ρ∫(g·n)w, with the hull's velocity along the normal at the
-    /// ends `hull_normal_velocity` (m/s) and gravity along it `gravity_normal` (m/s²).
+    /// stretch): ρ∫(v_h·n)ẇ + ½ρ∫ẇ² + ρ∫v_h·(ω × n)·w − ρ∫(g·n)w, with the hull's velocity along
+    /// the normal at the ends `hull_normal_velocity` (m/s), gravity along it `gravity_normal`
+    /// (m/s²), and the hull's velocity against the normal's turning ω × n, linear along the run:
+    /// `frame_turning` its value at the start and its rate along the run (m/s², 1/s²).
+    #[allow(clippy::too_many_arguments)]
     pub fn energy(
         &self,
         q: &[f64; TOP_RUN_MAX_MODES],
@@ -417,6 +420,7 @@ impl TopRun {
         v: f64,
         hull_normal_velocity: (f64, f64),
         gravity_normal: f64,
+        frame_turning: (f64, f64),
     ) -> f64 {
         let (l, rho) = (self.length, self.mass_per_length);
         let (u0, u1) = (e[0].1 * v, e[1].1 * v);
@@ -426,13 +430,12 @@ impl TopRun {
             l * (a0 * b0 / 3.0 + (a0 * b1 + a1 * b0) / 6.0 + a1 * b1 / 3.0)
         };
         let mut e_kin = lin(h0, h1, u0, u1) + 0.5 * lin(u0, u1, u0, u1);
-        let mut w_integral = 0.5 * l * (e[0].0 + e[1].0);
-        for k in 0..self.modes {
-            let (ar, af) = (self.to_rear[k], self.to_front[k]);
-            e_kin += qd[k] * (h0 * ar + h1 * af) + qd[k] * (u0 * ar + u1 * af) + 0.25 * l * qd[k] * qd[k];
-            w_integral += q[k] * self.integral[k];
+        for ((&rate, &ar), &af) in qd.iter().zip(&self.to_rear).zip(&self.to_front).take(self.modes) {
+            e_kin += rate * (h0 * ar + h1 * af) + rate * (u0 * ar + u1 * af) + 0.25 * l * rate * rate;
         }
-        rho * e_kin - rho * gravity_normal * w_integral
+        let [w, _, xw, _] = self.displacement_moments(q, qd, e, v);
+        let (turning, turning_rate) = frame_turning;
+        rho * (e_kin + turning * w + turning_rate * xw - gravity_normal * w)
     }
 }
 

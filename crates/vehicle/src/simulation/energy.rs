@@ -53,15 +53,23 @@ impl Model {
                 let n = Vector3::new(run.normal.0, 0.0, run.normal.1);
                 let start = Vector3::new(run.start.0, run.y, run.start.1);
                 let along = Vector3::new(run.direction.0, 0.0, run.direction.1);
-                let normal_velocity = |p: Vector3<f64>| (hull_velocity + st.omega.cross(&p)).dot(&n);
-                let ends_velocity = (normal_velocity(start), normal_velocity(start + along * run.length));
-                e += run.energy(&st.top_q[k], &st.top_qd[k], &ends, v_fwd, ends_velocity, gravity.dot(&n));
-                // the displaced mass's motion with the hull frame's rotation: ρ∫v_h·(ω × n)·w
-                let [w, _, xw, _] = run.displacement_moments(&st.top_q[k], &st.top_qd[k], &ends, v_fwd);
+                // the hull's velocity at a point of the run, against a direction
+                let normal_velocity_of =
+                    |d: &Vector3<f64>, p: Vector3<f64>| (hull_velocity + st.omega.cross(&p)).dot(d);
+                let ends_velocity =
+                    (normal_velocity_of(&n, start), normal_velocity_of(&n, start + along * run.length));
                 let turning = st.omega.cross(&n);
-                let at_start = hull_velocity + st.omega.cross(&start);
-                e += run.mass_per_length
-                    * (at_start.dot(&turning) * w + st.omega.cross(&along).dot(&turning) * xw);
+                let frame_turning =
+                    (normal_velocity_of(&turning, start), st.omega.cross(&along).dot(&turning));
+                e += run.energy(
+                    &st.top_q[k],
+                    &st.top_qd[k],
+                    &ends,
+                    v_fwd,
+                    ends_velocity,
+                    gravity.dot(&n),
+                    frame_turning,
+                );
             }
             e += belt.energy(stretch);
         }

@@ -20,7 +20,7 @@ use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE, MAX_WHEELS};
 use crate::running_gear::belt_lanes::BeltLanes;
 use crate::running_gear::idler::HullWheel;
 use crate::running_gear::road_wheels::{Arms, RoadWheels};
-use crate::running_gear::shoes::PolygonEffect;
+use crate::running_gear::shoes::{chord_sag, PolygonEffect};
 use crate::running_gear::top_run::{TopRun, TopRunEnds, TOP_RUN_MAX_MODES};
 use crate::running_gear::track_belt::{tangent, BeltGeometry, BeltSide};
 use crate::running_gear::{HullWheelParams, RoadWheelStationParams, TrackEnd, TrackParams};
@@ -187,11 +187,8 @@ impl MassLayout {
             line(on_left(centres[n - 1], wr, rear_span), rear_span, rear_length, &mut parts);
             // the wraps: clockwise from the arriving span's direction to the leaving one's
             for (c, r, arriving, leaving) in [(fc, fr, top, front_span), (bc, br, rear_span, top)] {
-                let (a0, a1) = (arriving.1.atan2(arriving.0), leaving.1.atan2(leaving.0));
-                let mut turn = a0 - a1;
-                while turn < 0.0 {
-                    turn += 2.0 * std::f64::consts::PI;
-                }
+                let a0 = arriving.1.atan2(arriving.0);
+                let turn = clockwise_turn(arriving, leaving);
                 for k in 0..TRACK_POINTS_PER_PART {
                     let a = a0 - (k as f64 + 0.5) / TRACK_POINTS_PER_PART as f64 * turn;
                     // the track on the left of its direction (cos a, sin a)
@@ -250,22 +247,39 @@ fn belt_side(
     if shoes {
         let (_, top_run) =
             tangent(geometry.rear, geometry.rear_radius, geometry.front, geometry.front_radius);
-        let pitches = |hw: &HullWheelParams, is_sprocket: bool| {
-            if is_sprocket {
-                vehicle.sprocket.teeth as f64
-            } else {
-                2.0 * std::f64::consts::PI * (hw.radius + half) / track.shoe_pitch
-            }
-        };
-        let front_is_sprocket = vehicle.sprocket.end == TrackEnd::Front;
         belt.polygon = Some(PolygonEffect::new(
             track.shoe_pitch,
             [f.radius + half, b.radius + half],
-            [pitches(f, front_is_sprocket), pitches(b, !front_is_sprocket)],
+            hull_wheel_pitches(vehicle),
             top_run,
         ));
     }
     belt
+}
+
+/// Shoe pitches round the front and rear hull wheels: the sprocket's teeth, and round the idler
+/// its pitch circle (radius plus half the shoe) over the shoe pitch.
+fn hull_wheel_pitches(vehicle: &VehicleParams) -> [f64; 2] {
+    let track = &vehicle.track;
+    let front_is_sprocket = vehicle.sprocket.end == TrackEnd::Front;
+    let pitches = |hw: &HullWheelParams, is_sprocket: bool| {
+        if is_sprocket {
+            vehicle.sprocket.teeth as f64
+        } else {
+            2.0 * std::f64::consts::PI * (hw.radius + 0.5 * track.shoe_thickness) / track.shoe_pitch
+        }
+    };
+    [pitches(&vehicle.front_wheel, front_is_sprocket), pitches(&vehicle.rear_wheel, !front_is_sprocket)]
+}
+
+/// rad, the turn clockwise (seen from the left) from the direction `arriving` to `leaving`, in
+/// [0, 2π): how far a span's wrap goes round its wheel.
+fn clockwise_turn(arriving: (f64, f64), leaving: (f64, f64)) -> f64 {
+    let mut turn = arriving.1.atan2(arriving.0) - leaving.1.atan2(leaving.0);
+    while turn < 0.0 {
+        turn += 2.0 * std::f64::consts::PI;
+    }
+    turn
 }
 
 /// One side's free top run over its belt `belt`, on the left side or the right, hull points
@@ -288,30 +302,15 @@ fn top_run(
         TopRun::new(params, (rear, br), (front, fr), y, track.mass_per_length(), belt.design_tension);
     if shoes {
         let pitch = track.shoe_pitch;
-        let front_is_sprocket = vehicle.sprocket.end == TrackEnd::Front;
-        let pitches = |hw: &HullWheelParams, is_sprocket: bool| {
-            if is_sprocket {
-                vehicle.sprocket.teeth as f64
-            } else {
-                2.0 * std::f64::consts::PI * (hw.radius + half) / pitch
-            }
-        };
-        let sag = |r: f64, n: f64| r * (1.0 - (std::f64::consts::PI / n).cos());
-        // the wrap from the top run round the front wheel to the first span, clockwise
-        let turn = |arriving: (f64, f64), leaving: (f64, f64)| {
-            let mut t = arriving.1.atan2(arriving.0) - leaving.1.atan2(leaving.0);
-            while t < 0.0 {
-                t += 2.0 * std::f64::consts::PI;
-            }
-            t
-        };
-        let front_wrap = fr * turn(run.direction, belt.design_direction[0]);
+        let [front_pitches, rear_pitches] = hull_wheel_pitches(vehicle);
+        // the wrap from the top run round the front wheel to the first span
+        let front_wrap = fr * clockwise_turn(run.direction, belt.design_direction[0]);
         // a point of the track reaches the lower span's departure a wrap after the top run's
         // arrival, and that a top run after its departure from the rear wheel: the ends' phases in
         // pitches from the sprocket's lower span (`PolygonEffect`'s phase 0)
         let phase = numerics::trig::sin_cos_turns;
         run.ends = Some(TopRunEnds {
-            sag: [sag(br, pitches(b, !front_is_sprocket)), sag(fr, pitches(f, front_is_sprocket))],
+            sag: [chord_sag(br, rear_pitches), chord_sag(fr, front_pitches)],
             phase: [phase((front_wrap + run.length) / pitch), phase(front_wrap / pitch)],
             wavenumber: 2.0 * std::f64::consts::PI / pitch,
         });

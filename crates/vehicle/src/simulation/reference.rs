@@ -5,7 +5,7 @@
 use nalgebra::{Quaternion, SVector};
 
 use super::model::Model;
-use super::state::{Rates, State, STATE_LEN};
+use super::state::{Rates, State, STATE_LEN, TOP_RUN_AT};
 use crate::params::MAX_WHEELS;
 use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
 
@@ -46,11 +46,10 @@ impl numerics::ode::OdeSystem<STATE_LEN> for Reference<'_> {
         d[13 + 2 * MAX_WHEELS] = rates.s_dot;
         d[14 + 2 * MAX_WHEELS] = st.v_cmd;
         d[15 + 2 * MAX_WHEELS] = rates.v_cmd_dot;
-        let at = 16 + 2 * MAX_WHEELS;
         for k in 0..2 {
             for m in 0..TOP_RUN_MAX_MODES {
-                d[at + k * TOP_RUN_MAX_MODES + m] = st.top_qd[k][m];
-                d[at + (2 + k) * TOP_RUN_MAX_MODES + m] = rates.top_qdd[k][m];
+                d[TOP_RUN_AT + k * TOP_RUN_MAX_MODES + m] = st.top_qd[k][m];
+                d[TOP_RUN_AT + (2 + k) * TOP_RUN_MAX_MODES + m] = rates.top_qdd[k][m];
             }
         }
         d

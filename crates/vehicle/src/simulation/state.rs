@@ -7,7 +7,7 @@ use nalgebra::{Quaternion, SVector, Vector3};
 use crate::params::MAX_WHEELS;
 use crate::running_gear::belt_lanes::BeltPass;
 use crate::running_gear::road_wheels::ArmPass;
-use crate::running_gear::top_run::{TopRunLoad, TOP_RUN_MAX_MODES};
+use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
 use crate::running_gear::track_belt::BeltLoad;
 
 /// Length of the packed state vector: position, attitude quaternion, velocity, angular
@@ -16,7 +16,7 @@ use crate::running_gear::track_belt::BeltLoad;
 pub(crate) const STATE_LEN: usize = 3 + 4 + 3 + 3 + 2 * MAX_WHEELS + 3 + 4 * TOP_RUN_MAX_MODES;
 
 /// Where the top runs' modal coordinates start in the packed state (their rates follow).
-const TOP_RUN_AT: usize = 16 + 2 * MAX_WHEELS;
+pub(super) const TOP_RUN_AT: usize = 16 + 2 * MAX_WHEELS;
 
 /// What a step advances. The arm angles are not in it: they follow from the wheel heights.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,10 +120,9 @@ pub(crate) struct Rates {
     pub(super) wheel_pass: ArmPass,
     pub(super) ground_z: [f64; MAX_WHEELS],
     pub(super) ground_slope: [f64; MAX_WHEELS],
-    /// The top runs' modal accelerations and what they do to the hull, left and right (last: a
-    /// vehicle without free top runs never reads them).
+    /// The top runs' modal accelerations, left and right (last: a vehicle without free top runs
+    /// never reads them).
     pub top_qdd: [[f64; TOP_RUN_MAX_MODES]; 2],
-    pub top_run: [TopRunLoad; 2],
 }
 
 impl Default for Rates {
@@ -142,7 +141,6 @@ impl Default for Rates {
             overturned: false,
             belt: [BeltLoad::default(); 2],
             top_qdd: [[0.0; TOP_RUN_MAX_MODES]; 2],
-            top_run: [TopRunLoad::default(); 2],
             belt_pass: BeltPass::default(),
             wheel_pass: ArmPass::default(),
             ground_z: [0.0; MAX_WHEELS],

@@ -132,7 +132,6 @@ impl Model {
                 let at = |j: usize| base + alpha.dot(&c.ends_lever[j]) + c.ends_fixed[j];
                 let (load, end_load) =
                     run.load(&c.free, out.belt[k].tension, &ends[k], hull.v_fwd, v_dot, (at(0), at(1)));
-                out.top_run[k] = load;
                 end_loads[k] = end_load;
                 // the normal force acts on the run's line; the displaced mass, off the line where
                 // the hull carries the run's mass, also pulls with the hull frame's rotation and
