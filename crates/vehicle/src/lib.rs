@@ -42,7 +42,7 @@
 //! - [`modes::analyse`]`(&VehicleParams, speed_mps) -> Result<Vec<Mode>>`, [`Mode`]
 //!   `{ motion: `[`Motion`]`, natural_frequency_hz, damped_frequency_hz, damping_ratio,
 //!   decrement, log_decrement, participation }`; `Motion::as_str()` gives `"bounce"`, `"pitch"`,
-//!   `"roll"`, `"wheel_hop"`, `"surge"`, `"sway"`, `"yaw"`.
+//!   `"roll"`, `"wheel_hop"`, `"surge"`, `"sway"`, `"yaw"`, `"top_run"`.
 //!
 //! Units SI; frames x forward, y left, z up; roll, pitch, yaw Z-Y-X (positive pitch = nose down).
 //! `driver_a*` is the specific force at the seat in the hull frame (a hull at rest reads

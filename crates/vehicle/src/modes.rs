@@ -3,8 +3,8 @@
 //! and the paper's decrements.
 //!
 //! The Jacobian of the simulation's own force evaluation is taken by central differences in the
-//! hull's position, a body-frame rotation vector, the wheel heights and the path distance, and
-//! their velocities. Dampers with different bump and rebound coefficients linearise to their mean
+//! hull's position, a body-frame rotation vector, the wheel heights, the path distance and the free
+//! top runs' string modes, and their velocities. Dampers with different bump and rebound coefficients linearise to their mean
 //! (the central difference straddles zero velocity). The driving and steering controllers are part
 //! of the model, so surge and yaw have (controller) modes too; free rigid-body motions (zero
 //! eigenvalues) are not reported. On flat ground the linear model does not depend on speed.
@@ -35,6 +35,8 @@ pub enum Motion {
     Pitch,
     Yaw,
     WheelHop,
+    /// A free top run's string mode (`running_gear/top_run.rs`).
+    TopRun,
 }
 
 impl Motion {
@@ -48,6 +50,7 @@ impl Motion {
             Motion::Pitch => "pitch",
             Motion::Yaw => "yaw",
             Motion::WheelHop => "wheel_hop",
+            Motion::TopRun => "top_run",
         }
     }
 }
@@ -57,6 +60,9 @@ impl std::fmt::Display for Motion {
         f.write_str(self.as_str())
     }
 }
+
+/// The motions a mode's kinetic energy is shared among.
+const MOTIONS: usize = 8;
 
 /// One mode of the whole vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -73,8 +79,8 @@ pub struct Mode {
     /// 1, logarithmic decrement n·T1; `None` when not oscillating.
     pub log_decrement: Option<f64>,
     /// Share of the mode's kinetic energy in each motion, in [`Motion`] order (surge, sway,
-    /// bounce, roll, pitch, yaw, wheel hop).
-    pub participation: [f64; 7],
+    /// bounce, roll, pitch, yaw, wheel hop, top run).
+    pub participation: [f64; MOTIONS],
 }
 
 /// Modes of `vehicle` on flat ground at `speed_mps`, sorted by natural frequency.
@@ -94,7 +100,10 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     let sim = Simulation::new(quiet, terrain, Manoeuvre::constant(speed_mps), Vec::new(), 1e-3)?;
     let a = jacobian(&sim);
     let n = sim.wheel_count();
-    let dofs = 7 + n; // x y z φx φy φz, wheels, s
+    let model = sim.model();
+    let top_runs = model.top_run_modes();
+    let strings = top_runs[0].0 + top_runs[1].0;
+    let dofs = 7 + n + strings; // x y z φx φy φz, wheels, s, top runs' modes
 
     // nalgebra's plain `complex_eigenvalues` iterates until the Schur form converges, which for
     // parts of wildly different scale (an arm of 1e9 kg on an 11 t hull) is never: cap the sweeps
@@ -107,7 +116,6 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
         })?
         .complex_eigenvalues();
     let scale = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
-    let model = sim.model();
     let mut weights = vec![0.0; dofs];
     weights[0] = model.horizontal_mass;
     weights[1] = model.horizontal_mass;
@@ -118,8 +126,13 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     for i in 0..n {
         weights[6 + i] = model.wheels[i].unsprung_mass;
     }
+    let mut at = 7 + n;
+    for &(modes, mass) in &top_runs {
+        weights[at..at + modes].fill(mass);
+        at += modes;
+    }
     let mut complex = Vec::new();
-    let mut real: Vec<(Motion, f64, [f64; 7])> = Vec::new();
+    let mut real: Vec<(Motion, f64, [f64; MOTIONS])> = Vec::new();
     for lambda in eigenvalues.iter() {
         // a repeated real root (a critically damped controller) splits by √ε under finite
         // differences into a pair with a tiny imaginary part: treat |Im λ| < 1e-3·|λ| as real
@@ -196,13 +209,21 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     Ok(modes)
 }
 
-/// d(state)/dt linearised: rows/columns are [x, y, z, φ, wheel z, s | v, ω, wheel vz].
+/// Evaluations of the forces per Jacobian column with free top runs.
+const COUPLED_EVALUATIONS: usize = 4;
+
+/// d(state)/dt linearised: rows/columns are [x, y, z, φ, wheel z, s, top-run q | v, ω, wheel vz,
+/// top-run q̇], the top runs' modes left then right.
 fn jacobian(sim: &Simulation) -> DMatrix<f64> {
     let model = sim.model();
     let base = *sim.state();
     let n = model.n();
-    let p = 7 + n;
-    let size = p + 6 + n;
+    let strings = model.top_run_modes().map(|(modes, _)| modes);
+    let m = strings[0] + strings[1];
+    // (side, mode) of each string coordinate, in order
+    let string = |j: usize| if j < strings[0] { (0, j) } else { (1, j - strings[0]) };
+    let p = 7 + n + m;
+    let size = p + 6 + n + m;
     let f = |x: &DVector<f64>| -> DVector<f64> {
         let mut st = base;
         st.pos.x += x[0];
@@ -213,6 +234,11 @@ fn jacobian(sim: &Simulation) -> DMatrix<f64> {
             st.wheel_z[i] += x[6 + i];
         }
         st.s += x[6 + n];
+        for j in 0..m {
+            let (side, k) = string(j);
+            st.top_q[side][k] += x[7 + n + j];
+            st.top_qd[side][k] += x[p + 6 + n + j];
+        }
         st.vel.x += x[p];
         st.vel.y += x[p + 1];
         st.vel.z += x[p + 2];
@@ -224,7 +250,13 @@ fn jacobian(sim: &Simulation) -> DMatrix<f64> {
         }
         let mut arms = model.exact_arms(&st);
         let mut r = Rates::default();
-        model.evaluate_with(0.0, 0.0, &st, &mut arms, &mut r, false);
+        // with loads: the model has no engine and no events, so they only set the free top runs
+        // moving with the hull, by a fixed point that starts from the previous evaluation's
+        // accelerations; evaluating again converges it (each round takes off about the runs'
+        // share of the mass, a few percent), as a time step does across steps
+        for _ in 0..if m > 0 { COUPLED_EVALUATIONS } else { 1 } {
+            model.evaluate_with(0.0, 0.0, &st, &mut arms, &mut r, true);
+        }
         let mut d = DVector::zeros(size);
         d[0] = st.vel.x;
         d[1] = st.vel.y;
@@ -237,6 +269,11 @@ fn jacobian(sim: &Simulation) -> DMatrix<f64> {
             d[6 + i] = st.wheel_vz[i];
         }
         d[6 + n] = r.s_dot;
+        for j in 0..m {
+            let (side, k) = string(j);
+            d[7 + n + j] = st.top_qd[side][k];
+            d[p + 6 + n + j] = r.top_qdd[side][k];
+        }
         d[p] = r.accel.x;
         d[p + 1] = r.accel.y;
         d[p + 2] = r.accel.z;
@@ -289,13 +326,17 @@ fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> Option<DVector<Complex
 
 /// Kinetic-energy share of each motion in a mode: the velocity part of the eigenvector is λ times
 /// its position part, so the position part weighted by mass gives the same shares.
-fn participation(v: &DVector<Complex<f64>>, weights: &[f64], n: usize) -> [f64; 7] {
-    let mut e = [0.0; 7];
+fn participation(v: &DVector<Complex<f64>>, weights: &[f64], n: usize) -> [f64; MOTIONS] {
+    let mut e = [0.0; MOTIONS];
     for k in 0..6 {
         e[k] = weights[k] * v[k].norm_sqr();
     }
     for i in 0..n {
         e[6] += weights[6 + i] * v[6 + i].norm_sqr();
+    }
+    // the path distance (6 + n) has no mass of its own
+    for j in 7 + n..weights.len() {
+        e[7] += weights[j] * v[j].norm_sqr();
     }
     let total: f64 = e.iter().sum();
     if total > 0.0 {
@@ -306,8 +347,8 @@ fn participation(v: &DVector<Complex<f64>>, weights: &[f64], n: usize) -> [f64; 
     e
 }
 
-fn dominant(p: &[f64; 7]) -> Motion {
-    const ORDER: [Motion; 7] = [
+fn dominant(p: &[f64; MOTIONS]) -> Motion {
+    const ORDER: [Motion; MOTIONS] = [
         Motion::Surge,
         Motion::Sway,
         Motion::Bounce,
@@ -315,7 +356,8 @@ fn dominant(p: &[f64; 7]) -> Motion {
         Motion::Pitch,
         Motion::Yaw,
         Motion::WheelHop,
+        Motion::TopRun,
     ];
-    let k = (0..7).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
+    let k = (0..MOTIONS).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
     ORDER[k]
 }

@@ -6,7 +6,8 @@ use crate::error::VehicleError;
 use crate::hull::HullParams;
 use crate::loads::{EngineParams, GunParams};
 use crate::running_gear::{
-    HullWheelParams, RoadWheelStationParams, SprocketParams, TensionerParams, TopRunParams, TrackParams,
+    HullWheelParams, RoadWheelStationParams, SprocketParams, TensionerParams, TopRunParams, TrackEnd,
+    TrackParams,
 };
 
 /// Most road-wheel stations per side the simulation supports (fixed-capacity arrays).
@@ -73,18 +74,18 @@ impl VehicleParams {
         self.front_wheel.validate("front_wheel")?;
         self.rear_wheel.validate("rear_wheel")?;
         self.sprocket.validate()?;
+        // what rolls on the ground: the track's outer face round every wheel
+        let half = 0.5 * self.track.shoe_thickness;
         let wheels = self
             .stations
             .iter()
-            .map(|s| s.wheel_radius)
-            .chain([self.front_wheel.radius, self.rear_wheel.radius]);
-        if let Some(r) =
-            wheels.map(|r| r + self.track.shoe_thickness).find(|r| *r > crate::error::MAX_ROLLING_RADIUS)
-        {
+            .map(|s| s.wheel_radius + self.track.shoe_thickness)
+            .chain(self.hull_wheel_pitch_radii().map(|r| r + half));
+        if let Some(r) = wheels.into_iter().find(|r| *r > crate::error::MAX_ROLLING_RADIUS) {
             return Err(VehicleError::param(
                 "track.shoe_thickness",
                 format!(
-                    "a wheel's radius plus the shoe's thickness is {r} m, over the largest rolling radius of {} m",
+                    "the track's outer face round a wheel is {r} m from its centre, over the largest rolling radius of {} m",
                     crate::error::MAX_ROLLING_RADIUS
                 ),
             ));
@@ -105,6 +106,18 @@ impl VehicleParams {
     /// Number of road wheels on both sides.
     pub fn wheel_count(&self) -> usize {
         2 * self.stations.len()
+    }
+
+    /// m, the radius of the track's pin line round the front and rear hull wheel: round a
+    /// sprocket its pitch circle, where its teeth hold the pins; round an idler its running
+    /// surface plus half a shoe, the pins sitting at the shoe's mid-thickness as they do round the
+    /// road wheels. The track's outer face, what meets the ground, is half a shoe further out.
+    pub fn hull_wheel_pitch_radii(&self) -> [f64; 2] {
+        let half = 0.5 * self.track.shoe_thickness;
+        let front_is_sprocket = self.sprocket.end == TrackEnd::Front;
+        let pitch_line =
+            |hw: &HullWheelParams, is_sprocket: bool| hw.radius + if is_sprocket { 0.0 } else { half };
+        [pitch_line(&self.front_wheel, front_is_sprocket), pitch_line(&self.rear_wheel, !front_is_sprocket)]
     }
 
     /// kg, everything that moves: hull, road wheels and arms, idlers and sprockets, both tracks.

@@ -1,7 +1,8 @@
 //! The track against independent expectations: a wheel rolling over an obstacle climbs its whole
 //! height, the belt's static tension is the tensioner's preload over its wrap ratio worked out
 //! from the geometry, energy is conserved with the belt and the shoes, and the shoes' excitation
-//! shows at the shoe-passing frequency v/p.
+//! shows at the shoe-passing frequency v/p, and the modal analysis finds the free top runs' string
+//! modes.
 
 mod common;
 
@@ -70,7 +71,9 @@ fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
     let last = v.stations.last().unwrap();
     let idler = (v.rear_wheel.x, v.rear_wheel.z);
     let sprocket = (v.front_wheel.x, v.front_wheel.z);
-    let top_run = tangent_direction(idler, v.rear_wheel.radius + h, sprocket, v.front_wheel.radius + h);
+    // the pins round the idler at its running surface plus half a shoe, round the sprocket on its
+    // pitch circle (the preset's radius for it)
+    let top_run = tangent_direction(idler, v.rear_wheel.radius + h, sprocket, v.front_wheel.radius);
     let axis = v.tensioner.axis;
     // left and right: the right track's stations sit `right_side_x_offset` further forward
     let expected = [0.0, v.right_side_x_offset].map(|dx| {
@@ -99,10 +102,15 @@ fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
 /// excitation on keeps its mechanical energy (kinetic, gravitational, torsion bars, stops, pads,
 /// the belt's V(L), the top runs' motion) up to the first-order integrator's error, which halves
 /// with the step: a force missing from the energy, or an energy missing from the forces, would
-/// not. The shoes drive the undamped top runs near their resonance, and the energy flowing into
-/// them leaves the integrator's first-order error growing with it (48 J at 0.1 ms); with that
-/// first-order part taken out (Richardson: twice the error at half the step less the error at the
-/// step, at the same instants) what is left must be below 2e-5 of the kinetic energy.
+/// not. Near a resonance of the undamped top runs (4 m/s passes the shoes at 26 Hz, beside the
+/// seventh string mode) the energy flowing into them leaves the integrator's first-order error
+/// growing with it, and its higher orders too (15 J at 0.1 ms here). With the first-order part taken
+/// out (Richardson: twice the error at half the step less the error at the step, at the same
+/// instants), what is left must fall faster than the step, halving after halving from 0.1 ms to
+/// 12.5 µs, until it is below 2e-5 of the kinetic energy, and be below that at the finest pair (an
+/// energy missing from the forces leaves a remainder that does not fall). Off resonance the
+/// remainder is 0.2 J at every pair, 2.4e-6 of the kinetic energy: a floor under the bound whose
+/// source is not known.
 #[test]
 fn energy_is_conserved_with_the_belt_and_the_shoes() {
     let mut v = m113_without_engine();
@@ -140,18 +148,35 @@ fn energy_is_conserved_with_the_belt_and_the_shoes() {
         assert!(tension_swing > 500.0, "the belt's tension hardly moved: {tension_swing} N");
         errors
     };
-    let (coarse, fine) = (drift(1e-4), drift(5e-5));
+    let steps = [1e-4, 5e-5, 2.5e-5, 1.25e-5];
+    let errors: Vec<Vec<f64>> = steps.iter().map(|&dt| drift(dt)).collect();
     let worst = |e: &[f64]| e.iter().fold(0.0f64, |w, x| w.max(x.abs()));
-    let (coarse_worst, fine_worst) = (worst(&coarse), worst(&fine));
+    for (pair, dt) in errors.windows(2).zip(steps) {
+        let (coarse, fine) = (worst(&pair[0]), worst(&pair[1]));
+        assert!(
+            fine < 0.6 * coarse,
+            "energy error {coarse} J at {dt} s, {fine} J at half the step: not the step's"
+        );
+    }
+    // the first-order part taken out, pair by pair
+    let remainders: Vec<f64> = errors
+        .windows(2)
+        .map(|pair| worst(&pair[1].iter().zip(&pair[0]).map(|(f, c)| 2.0 * f - c).collect::<Vec<_>>()))
+        .collect();
+    let bound = 2e-5 * kinetic;
+    for (pair, dt) in remainders.windows(2).zip(steps) {
+        assert!(
+            pair[1] < bound || pair[1] < 0.35 * pair[0],
+            "beyond the first order the energy strayed by {} J from {dt} s and {} J from half of it: \
+             not falling with the step as the integrator's error does",
+            pair[0],
+            pair[1]
+        );
+    }
+    let finest = remainders[remainders.len() - 1];
     assert!(
-        fine_worst < 0.6 * coarse_worst,
-        "energy error {coarse_worst} J at 0.1 ms, {fine_worst} J at 0.05 ms: not the step's"
-    );
-    let left: Vec<f64> = fine.iter().zip(&coarse).map(|(f, c)| 2.0 * f - c).collect();
-    let left = worst(&left);
-    assert!(
-        left < 2e-5 * kinetic,
-        "energy strayed by {left} J beyond the step's first order (kinetic {kinetic} J)"
+        finest < bound,
+        "energy strayed by {finest} J beyond the step's first order (kinetic {kinetic} J)"
     );
 }
 
@@ -288,4 +313,51 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
         level.pitch
     );
     assert!((settled.hull_z - placed.hull_z).abs() < 5e-4, "{} vs {}", settled.hull_z, placed.hull_z);
+}
+
+/// `modes` lists the free top runs' string modes: each side's n-th at the taut string's
+/// f_n = n/(2L)·√(T/ρ), with L the run's length between the pin lines round the idler (its running
+/// surface plus half a shoe) and the sprocket (its pitch circle), worked out here from the drawing, T the belt's tension at rest and ρ a shoe's mass over its
+/// pitch, at the preset's damping ratio. The hull takes part in the first mode (its ends ride on
+/// the hull's bounce and roll, 2.1 and 1.7 Hz), which it shifts; from the second on (n > 1) the
+/// run's ends carry its pull to the hull, tens of times heavier, and the string's frequencies hold.
+#[test]
+fn modes_list_the_top_runs_string_modes() {
+    let v = m113_without_engine();
+    let h = 0.5 * v.track.shoe_thickness;
+    let (a, ra) = ((v.rear_wheel.x, v.rear_wheel.z), v.rear_wheel.radius + h);
+    let (b, rb) = ((v.front_wheel.x, v.front_wheel.z), v.front_wheel.radius);
+    let length = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2) - (rb - ra).powi(2)).sqrt();
+    let rho = v.track.shoe_mass / v.track.shoe_pitch;
+    let ground = terrain::Profile::flat(v.track.gauge, 50.0);
+    let sim = Simulation::new(v.clone(), ground, Manoeuvre::constant(0.0), Vec::new(), 1e-3).unwrap();
+    let tension = sim.track_tension();
+    let params = v.top_run.expect("the m113 has free top runs");
+    let modes = modes::analyse(&v, 0.0).unwrap();
+    let strings: Vec<&modes::Mode> = modes.iter().filter(|m| m.motion == modes::Motion::TopRun).collect();
+    assert_eq!(strings.len(), 2 * params.modes as usize, "string modes listed");
+    // sorted by frequency, each pair is the two sides' n-th mode
+    for (k, pair) in strings.chunks(2).enumerate() {
+        let n = (k + 1) as f64;
+        let mut string = tension.map(|t| n / (2.0 * length) * (t / rho).sqrt());
+        string.sort_by(f64::total_cmp);
+        for (mode, expected) in pair.iter().zip(string) {
+            let (f, zeta) = (mode.natural_frequency_hz, mode.damping_ratio);
+            if k == 0 {
+                assert!(
+                    f > expected && f < 1.1 * expected,
+                    "first mode {f} Hz against the string's {expected} Hz"
+                );
+            } else {
+                assert!(
+                    (f - expected).abs() < 0.015 * expected,
+                    "mode {n}: {f} Hz against the string's {expected} Hz"
+                );
+                assert!(
+                    (zeta - params.damping_ratio).abs() < 0.05 * params.damping_ratio,
+                    "mode {n}: ζ {zeta}"
+                );
+            }
+        }
+    }
 }

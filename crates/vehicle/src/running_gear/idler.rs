@@ -43,7 +43,8 @@ impl HullWheelParams {
 pub(crate) struct HullWheel {
     /// m, the wheel centre relative to the hull's centre of mass, hull frame.
     pub point: Vector3<f64>,
-    /// m, wheel plus shoe: the radius its envelope is rolled with.
+    /// m, the track's outer face round the wheel (`VehicleParams::hull_wheel_pitch_radii` plus half
+    /// a shoe): the radius its envelope is rolled with.
     pub radius: f64,
     /// m, the centre height above which the wheel cannot reach its track line's highest ground.
     pub clear_above: f64,

@@ -27,7 +27,9 @@
 //! radius R − δ·½(1 − cos 2π(s/p + ψ)). The span's angle, and with it the belt's pull on the first
 //! (last) road wheel and on the sprocket (idler), swing at the meshing frequency v/p; the loop's
 //! length changes only to second order (∂L/∂R of a span is its turn from the design direction).
-//! The sprocket's phase ψ is 0 and the idler's the top run's length in pitches.
+//! The sprocket's phase ψ is 0 and the idler's the track's length in pitches from the idler's
+//! lower span round the idler, along the top run and round the sprocket to the sprocket's lower
+//! span: a pin leaves the one that much later than it arrives at the other.
 //!
 //! Source: the chordal action of roller chains and tracks (e.g. Wong, *Theory of Ground
 //! Vehicles*, ch. on tracked vehicles; Chrono's single-pin track, shoes as rigid links, shows the
@@ -83,10 +85,11 @@ pub(crate) struct PolygonEffect {
 
 impl PolygonEffect {
     /// For a track of `pitch` (m) round the front and rear hull wheels of pitch radii `radius`
-    /// (m) with `pitches` shoe pitches round each, and a top run `top_run` (m) between them.
-    pub fn new(pitch: f64, radius: [f64; 2], pitches: [f64; 2], top_run: f64) -> Self {
+    /// (m) with `pitches` shoe pitches round each, and `between` (m) of track from the rear
+    /// wheel's lower span to the front one's over the top (both wraps and the top run).
+    pub fn new(pitch: f64, radius: [f64; 2], pitches: [f64; 2], between: f64) -> Self {
         let sag = |k: usize| chord_sag(radius[k], pitches[k]);
-        let turns = top_run / pitch;
+        let turns = between / pitch;
         let phase = 2.0 * std::f64::consts::PI * (turns - turns.floor());
         PolygonEffect {
             per_pitch: 1.0 / pitch,

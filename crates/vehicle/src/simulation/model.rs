@@ -168,8 +168,8 @@ impl MassLayout {
             // the track's pitch line
             let half = 0.5 * track.shoe_thickness;
             let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
-            let (fc, fr) = ((f.x, f.z), f.radius + half);
-            let (bc, br) = ((b.x, b.z), b.radius + half);
+            let [fr, br] = vehicle.hull_wheel_pitch_radii();
+            let (fc, bc) = ((f.x, f.z), (b.x, b.z));
             let wr = radius + half;
             let (top, top_length) = tangent(bc, br, fc, fr);
             let (front_span, front_length) = tangent(fc, fr, centres[0], wr);
@@ -222,12 +222,13 @@ fn belt_side(
     let half = 0.5 * track.shoe_thickness;
     let at = |p: &HullWheelParams| (p.x - com.x, p.z - com.z);
     let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
+    let pitch_radii = vehicle.hull_wheel_pitch_radii();
     let geometry = BeltGeometry {
         first_wheel,
         front: at(f),
-        front_radius: f.radius + half,
+        front_radius: pitch_radii[0],
         rear: at(b),
-        rear_radius: b.radius + half,
+        rear_radius: pitch_radii[1],
         road_wheels: side
             .iter()
             .map(|w| {
@@ -245,31 +246,42 @@ fn belt_side(
         track.longitudinal_stiffness,
     );
     if shoes {
-        let (_, top_run) =
+        let (top, top_run) =
             tangent(geometry.rear, geometry.rear_radius, geometry.front, geometry.front_radius);
+        let [front_wrap, rear_wrap] =
+            hull_wheel_wraps(&belt, top, [geometry.front_radius, geometry.rear_radius]);
         belt.polygon = Some(PolygonEffect::new(
             track.shoe_pitch,
-            [f.radius + half, b.radius + half],
+            pitch_radii,
             hull_wheel_pitches(vehicle),
-            top_run,
+            rear_wrap + top_run + front_wrap,
         ));
     }
     belt
 }
 
 /// Shoe pitches round the front and rear hull wheels: the sprocket's teeth, and round the idler
-/// its pitch circle (radius plus half the shoe) over the shoe pitch.
+/// its pitch line's circumference over the shoe pitch.
 fn hull_wheel_pitches(vehicle: &VehicleParams) -> [f64; 2] {
     let track = &vehicle.track;
     let front_is_sprocket = vehicle.sprocket.end == TrackEnd::Front;
-    let pitches = |hw: &HullWheelParams, is_sprocket: bool| {
+    let radii = vehicle.hull_wheel_pitch_radii();
+    let pitches = |radius: f64, is_sprocket: bool| {
         if is_sprocket {
             vehicle.sprocket.teeth as f64
         } else {
-            2.0 * std::f64::consts::PI * (hw.radius + 0.5 * track.shoe_thickness) / track.shoe_pitch
+            2.0 * std::f64::consts::PI * radius / track.shoe_pitch
         }
     };
-    [pitches(&vehicle.front_wheel, front_is_sprocket), pitches(&vehicle.rear_wheel, !front_is_sprocket)]
+    [pitches(radii[0], front_is_sprocket), pitches(radii[1], !front_is_sprocket)]
+}
+
+/// m, the track wrapped at design round the front hull wheel (from the top run, direction `top`,
+/// to the belt's first span) and round the rear one (from its last span to the top run), of
+/// pitch-line radii `radius` (front, rear).
+fn hull_wheel_wraps(belt: &BeltSide, top: (f64, f64), radius: [f64; 2]) -> [f64; 2] {
+    let spans = &belt.design_direction;
+    [radius[0] * clockwise_turn(top, spans[0]), radius[1] * clockwise_turn(spans[belt.wheels], top)]
 }
 
 /// rad, the turn clockwise (seen from the left) from the direction `arriving` to `leaving`, in
@@ -293,10 +305,9 @@ fn top_run(
 ) -> Option<Box<TopRun>> {
     let params = vehicle.top_run.as_ref()?;
     let track = &vehicle.track;
-    let half = 0.5 * track.shoe_thickness;
     let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
     let (front, rear) = ((f.x - com.x, f.z - com.z), (b.x - com.x, b.z - com.z));
-    let (fr, br) = (f.radius + half, b.radius + half);
+    let [fr, br] = vehicle.hull_wheel_pitch_radii();
     let y = if left { 0.5 } else { -0.5 } * track.gauge - com.y;
     let mut run =
         TopRun::new(params, (rear, br), (front, fr), y, track.mass_per_length(), belt.design_tension);
@@ -304,7 +315,7 @@ fn top_run(
         let pitch = track.shoe_pitch;
         let [front_pitches, rear_pitches] = hull_wheel_pitches(vehicle);
         // the wrap from the top run round the front wheel to the first span
-        let front_wrap = fr * clockwise_turn(run.direction, belt.design_direction[0]);
+        let [front_wrap, _] = hull_wheel_wraps(belt, run.direction, [fr, br]);
         // a point of the track reaches the lower span's departure a wrap after the top run's
         // arrival, and that a top run after its departure from the rear wheel: the ends' phases in
         // pitches from the sprocket's lower span (`PolygonEffect`'s phase 0)
@@ -384,20 +395,18 @@ impl Model {
         for w in &mut wheels {
             w.envelope = envelope_of(w.left, w.rolling_radius);
         }
-        let mut hw = |p: &HullWheelParams, left: bool| {
-            let radius = p.radius + track.shoe_thickness;
-            HullWheel {
-                point: Vector3::new(p.x, if left { 0.5 * gauge } else { -0.5 * gauge }, p.z) - com,
-                radius,
-                clear_above: if left { &terrain.left } else { &terrain.right }.max_elevation() + radius,
-                envelope: envelope_of(left, radius),
-            }
+        let outer = vehicle.hull_wheel_pitch_radii().map(|r| r + 0.5 * track.shoe_thickness);
+        let mut hw = |p: &HullWheelParams, radius: f64, left: bool| HullWheel {
+            point: Vector3::new(p.x, if left { 0.5 * gauge } else { -0.5 * gauge }, p.z) - com,
+            radius,
+            clear_above: if left { &terrain.left } else { &terrain.right }.max_elevation() + radius,
+            envelope: envelope_of(left, radius),
         };
         let hull_wheels = [
-            hw(&vehicle.front_wheel, true),
-            hw(&vehicle.front_wheel, false),
-            hw(&vehicle.rear_wheel, true),
-            hw(&vehicle.rear_wheel, false),
+            hw(&vehicle.front_wheel, outer[0], true),
+            hw(&vehicle.front_wheel, outer[0], false),
+            hw(&vehicle.rear_wheel, outer[1], true),
+            hw(&vehicle.rear_wheel, outer[1], false),
         ];
         let envelopes: Vec<_> = envelopes.into_iter().map(|(_, e)| e).collect();
         // room for shots fired at run time, so firing does not allocate
@@ -463,6 +472,14 @@ impl Model {
     /// The top runs' modal coordinates at rest: each its static sag (zero without one).
     pub(super) fn top_runs_at_rest(&self) -> [[f64; TOP_RUN_MAX_MODES]; 2] {
         self.top_runs.each_ref().map(|run| run.as_ref().map_or([0.0; TOP_RUN_MAX_MODES], |r| r.rest))
+    }
+
+    /// Per side (left, right): the top run's string modes kept (0 without a free run) and each
+    /// mode's mass ρL/2 (kg).
+    pub(crate) fn top_run_modes(&self) -> [(usize, f64); 2] {
+        self.top_runs
+            .each_ref()
+            .map(|run| run.as_ref().map_or((0, 0.0), |r| (r.modes, 0.5 * r.mass_per_length * r.length)))
     }
 
     pub fn n(&self) -> usize {
