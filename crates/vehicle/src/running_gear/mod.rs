@@ -1,6 +1,6 @@
 //! Running gear: road-wheel stations (trailing arm, torsion bar, damper, stops), the track (its
 //! contact with the ground on the rolling envelope, the tensioned belt, the shoes' pitch
-//! excitation, the free top run's string modes), the idler on its tensioner and the drive sprocket.
+//! excitation, the free top run's string modes and its rest on the road wheels), the idler on its tensioner and the drive sprocket.
 
 pub(crate) mod belt_lanes;
 pub mod idler;
@@ -10,6 +10,7 @@ pub mod shoes;
 pub mod sprocket;
 pub mod tensioner;
 pub mod top_run;
+pub(crate) mod top_run_wheels;
 pub(crate) mod track_belt;
 pub mod track_contact;
 

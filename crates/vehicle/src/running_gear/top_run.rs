@@ -36,8 +36,9 @@
 //! masses are a few percent of the hull's, so the lag neither destabilises nor shows in the energy
 //! beyond the integrator's own first-order error, test `energy_is_conserved_with_the_belt_and_the_shoes`).
 //!
-//! Left out: the run's sag onto the road wheels, its contact with support rollers (a vehicle with
-//! rollers has no `[top_run]`: the run then moves with the hull), the ends' motion along the run
+//! The run rests on the road wheels below it where they rise to it (`top_run_wheels.rs`). Left
+//! out: its contact with support rollers (a vehicle with rollers has no `[top_run]`: the run then
+//! moves with the hull), the ends' motion along the run
 //! (the chain's speed fluctuation), and the string modes' effect on the tension beyond ½∫w'².
 //!
 //! Source: the taut string (e.g. Meirovitch, *Fundamentals of Vibrations*, ch. 8), with the ends'
@@ -46,8 +47,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::shoes::{chordal_sag, turned};
+use super::top_run_wheels::RunWheel;
 use crate::error::VehicleError;
-use crate::params::GRAVITY;
+use crate::params::{GRAVITY, MAX_STATIONS_PER_SIDE};
 
 /// The integrals of linear shapes along the run: ∫ξ² dξ and ∫ξ(1 − ξ) dξ.
 const THIRD: f64 = 1.0 / 3.0;
@@ -128,6 +130,10 @@ pub(crate) struct TopRun {
     pub rest_stretch: f64,
     /// The static sag's modal coordinates at the design tension (level hull, at rest).
     pub rest: [f64; TOP_RUN_MAX_MODES],
+    /// The road wheels below the run, which it rests on when they rise to it
+    /// (`top_run_wheels.rs`).
+    pub wheels: [RunWheel; MAX_STATIONS_PER_SIDE],
+    pub wheel_count: usize,
 }
 
 /// The ends' displacement e (m) along the normal and its first and second derivatives along s.
@@ -185,6 +191,8 @@ impl TopRun {
             ends: None,
             rest_stretch: 0.0,
             rest: [0.0; TOP_RUN_MAX_MODES],
+            wheels: [RunWheel::default(); MAX_STATIONS_PER_SIDE],
+            wheel_count: 0,
         };
         let wave_speed = (tension / rho).sqrt();
         for k in 0..modes {
@@ -297,26 +305,28 @@ impl TopRun {
         specific: (f64, f64),
         qdd: &mut [f64; TOP_RUN_MAX_MODES],
     ) -> TopRunLoad {
-        let free = self.prepare(q, qd, tension, qdd);
+        let free = self.prepare(q, qd, tension, &[0.0; TOP_RUN_MAX_MODES], qdd);
         let (load, ends) = self.load(&free, tension, e, v, v_dot, specific);
         self.finish(ends, qdd);
         load
     }
 
     /// What the modal accelerations are before the hull's: the string's own pull and damping,
-    /// −T(nπ/L)²/ρ·qₙ − 2ζωₙq̇ₙ, into `qdd` (which [`Self::finish`] completes), and their sums
-    /// against the integrals [`Self::load`] takes.
+    /// −T(nπ/L)²/ρ·qₙ − 2ζωₙq̇ₙ, and the road wheels' lift `lift` (m/s²,
+    /// [`Self::wheel_load`]), into `qdd` (which [`Self::finish`] completes), and their sums against
+    /// the integrals [`Self::load`] takes.
     #[inline]
     pub fn prepare(
         &self,
         q: &[f64; TOP_RUN_MAX_MODES],
         qd: &[f64; TOP_RUN_MAX_MODES],
         tension: f64,
+        lift: &[f64; TOP_RUN_MAX_MODES],
         qdd: &mut [f64; TOP_RUN_MAX_MODES],
     ) -> FreeModes {
         let mut sums = [0.0; 4];
         for k in 0..self.modes {
-            let a = -tension * self.per_tension[k] * q[k] - self.damping[k] * qd[k];
+            let a = -tension * self.per_tension[k] * q[k] - self.damping[k] * qd[k] + lift[k];
             qdd[k] = a;
             sums[0] += a * self.integral[k];
             sums[1] += a * self.moment[k];

@@ -30,8 +30,9 @@
 //!
 //! Left out: the belt's own sag and its contact with the ground between the wheels (the spans are
 //! straight strings: a bump between two wheels that stands above the span is not felt by the
-//! belt), lift-off of the belt from the ground, the top run's sag onto the road wheels, and the
-//! idler's own motion (its tensioner is quasi-static, see `tensioner.rs`).
+//! belt), lift-off of the belt from the ground, and the idler's own motion (its tensioner is
+//! quasi-static, see `tensioner.rs`). A free top run rests on the road wheels it meets
+//! (`top_run_wheels.rs`); one carried by support rollers moves with the hull.
 
 use super::shoes::PolygonEffect;
 use crate::params::MAX_STATIONS_PER_SIDE;

@@ -1,5 +1,5 @@
 //! The model's mechanical energy (kinetic, gravitational, torsion bars, stops, pads, belts, the
-//! free top runs' vibration): a
+//! free top runs' vibration and their pads on the road wheels): a
 //! diagnostic for the integration, constant with dampers and driving forces off.
 
 use nalgebra::Vector3;
@@ -70,6 +70,10 @@ impl Model {
                     gravity.dot(&n),
                     frame_turning,
                 );
+                for wheel in &run.wheels[..run.wheel_count] {
+                    let arm = (arms.cos[wheel.index], arms.sin[wheel.index]);
+                    e += run.wheel_energy(&st.top_q[k], &ends, wheel, arm, &self.track);
+                }
             }
             e += belt.energy(stretch);
         }

@@ -15,6 +15,7 @@ use crate::drivetrain::Drivetrain;
 use crate::hull::{heading, rotation};
 use crate::params::GRAVITY;
 use crate::running_gear::road_wheels::{Arms, HullPose};
+use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
 use crate::running_gear::track_contact::ContactSums;
 
 /// No free top run: nothing added to the loops' length.
@@ -207,6 +208,21 @@ impl Model {
         if let Some(((top_ends, _), lagged)) = &top_runs {
             let hull = HullFrame { r: &r, heading: (ex, ey), v_fwd, omega: &st.omega };
             if loads {
+                // the runs on the road wheels that rise to them (not in the static problems,
+                // where the runs hang in their sag): through the arms on the hull, and along the
+                // path, which the ground run takes to the ground
+                let mut lift = [[0.0; TOP_RUN_MAX_MODES]; 2];
+                let (on_hull, along) = self.top_runs_on_wheels(
+                    st,
+                    arms,
+                    &out.wheel_pass,
+                    top_ends,
+                    v_fwd,
+                    &mut out.wheel_az,
+                    &mut lift,
+                );
+                let force = force + Vector3::new(along * ex, along * ey, on_hull[0]);
+                let moment_body = moment_body + r.transpose() * Vector3::new(on_hull[1], on_hull[2], 0.0);
                 // the top runs and the hull accelerate each other
                 let solved = self.couple_top_runs(
                     st,
@@ -214,11 +230,12 @@ impl Model {
                     *lagged,
                     (&force, &moment_body, &gyroscopic),
                     top_ends,
+                    &lift,
                     out,
                 );
                 (out.accel, out.alpha) = (solved.0, solved.1);
-                ground.x += solved.2 * ex;
-                ground.y += solved.2 * ey;
+                ground.x += (solved.2 + along) * ex;
+                ground.y += (solved.2 + along) * ey;
             } else {
                 // the static equilibrium and the modal analysis, without loads, leave the top
                 // runs in their sag, where their weight's moment alone reaches the hull

@@ -22,6 +22,7 @@ use crate::running_gear::idler::HullWheel;
 use crate::running_gear::road_wheels::{Arms, RoadWheels};
 use crate::running_gear::shoes::{chord_sag, PolygonEffect};
 use crate::running_gear::top_run::{TopRun, TopRunEnds, TOP_RUN_MAX_MODES};
+use crate::running_gear::top_run_wheels::RunWheel;
 use crate::running_gear::track_belt::{tangent, BeltGeometry, BeltSide};
 use crate::running_gear::{HullWheelParams, RoadWheelStationParams, TrackEnd, TrackParams};
 
@@ -294,11 +295,13 @@ fn clockwise_turn(arriving: (f64, f64), leaving: (f64, f64)) -> f64 {
     turn
 }
 
-/// One side's free top run over its belt `belt`, on the left side or the right, hull points
-/// relative to the centre of mass `com`; with the polygons at its ends when `shoes`.
+/// One side's free top run over its belt `belt` and the model's road wheels `wheels`, on the left
+/// side or the right, hull points relative to the centre of mass `com`; with the polygons at its
+/// ends when `shoes`.
 fn top_run(
     vehicle: &VehicleParams,
     belt: &BeltSide,
+    wheels: &[WheelConst],
     left: bool,
     com: &Vector3<f64>,
     shoes: bool,
@@ -311,6 +314,16 @@ fn top_run(
     let y = if left { 0.5 } else { -0.5 } * track.gauge - com.y;
     let mut run =
         TopRun::new(params, (rear, br), (front, fr), y, track.mass_per_length(), belt.design_tension);
+    for (slot, i) in run.wheels.iter_mut().zip(belt.first_wheel..belt.first_wheel + belt.wheels) {
+        let w = &wheels[i];
+        *slot = RunWheel {
+            index: i,
+            pivot: (w.pivot.x, w.pivot.z),
+            arm_length: w.station.arm_length,
+            reach: w.station.wheel_radius + 0.5 * track.shoe_thickness,
+        };
+    }
+    run.wheel_count = belt.wheels;
     if shoes {
         let pitch = track.shoe_pitch;
         let [front_pitches, rear_pitches] = hull_wheel_pitches(vehicle);
@@ -376,7 +389,8 @@ impl Model {
             belt_side(vehicle, side, first_wheel, &com, settings.shoe_excitation)
         });
         fit_free_arm_angles(&mut wheels, &belts, hull_mass * GRAVITY, vehicle.stations.len())?;
-        let top_runs = [0, 1].map(|k| top_run(vehicle, &belts[k], k == 0, &com, settings.shoe_excitation));
+        let top_runs =
+            [0, 1].map(|k| top_run(vehicle, &belts[k], &wheels, k == 0, &com, settings.shoe_excitation));
         let unsprung: f64 = wheels.iter().map(|w| w.unsprung_mass).sum();
         let inertia = mass.inertia;
         let inertia_inv =

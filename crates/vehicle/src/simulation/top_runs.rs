@@ -13,8 +13,10 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::model::Model;
 use super::state::{Rates, State};
-use crate::params::GRAVITY;
-use crate::running_gear::top_run::{EndMotion, FreeModes};
+use crate::params::{GRAVITY, MAX_WHEELS};
+use crate::running_gear::road_wheels::{ArmPass, Arms};
+use crate::running_gear::top_run::{EndMotion, FreeModes, TOP_RUN_MAX_MODES};
+use crate::running_gear::top_run_wheels::RunMotion;
 
 /// Rounds of the top runs' and the hull's accelerations on each other in an evaluation.
 const TOP_RUN_ROUNDS: usize = 2;
@@ -75,6 +77,7 @@ impl Model {
     /// accelerations and loads go into `out`.
     // out of line: a vehicle without free top runs steps as if the code were not there
     #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn couple_top_runs(
         &self,
         st: &State,
@@ -82,6 +85,7 @@ impl Model {
         lagged: (Vector3<f64>, Vector3<f64>),
         (force, moment, gyroscopic): (&Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
         ends: &[EndMotion; 2],
+        lift: &[[f64; TOP_RUN_MAX_MODES]; 2],
         out: &mut Rates,
     ) -> (Vector3<f64>, Vector3<f64>, f64) {
         let rt = hull.r.transpose();
@@ -109,7 +113,7 @@ impl Model {
                     centripetal(&start) - gravity.dot(&normal),
                     centripetal(&end) - gravity.dot(&normal),
                 ],
-                free: run.prepare(q, qd, out.belt[k].tension, &mut out.top_qdd[k]),
+                free: run.prepare(q, qd, out.belt[k].tension, &lift[k], &mut out.top_qdd[k]),
                 mass: [-rho * w, -rho * xw],
                 fixed_pull: (turning * w + coriolis * w_rate) * -rho,
                 fixed_pull_moment: (turning * xw + coriolis * xw_rate) * -rho,
@@ -158,6 +162,52 @@ impl Model {
         (accel, alpha, along_path)
     }
 
+    /// The free top runs resting on the road wheels that rise to them (`top_run_wheels.rs`), with
+    /// the runs' ends at `ends` and the track moving at `v_fwd` (m/s), the arms at `arms` as the
+    /// arm pass `pass` left them: the wheels' accelerations in `wheel_az` take the push, the runs'
+    /// modes take the lift into `lift` (m/s²); returns what reaches the hull through the arms
+    /// (vertical force and moments about x and y, world, as the road wheels' pass sums them) and
+    /// the force along the path.
+    // out of line: a vehicle without free top runs steps as if the code were not there
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn top_runs_on_wheels(
+        &self,
+        st: &State,
+        arms: &Arms,
+        pass: &ArmPass,
+        ends: &[EndMotion; 2],
+        v_fwd: f64,
+        wheel_az: &mut [f64; MAX_WHEELS],
+        lift: &mut [[f64; TOP_RUN_MAX_MODES]; 2],
+    ) -> ([f64; 3], f64) {
+        let mut hull = [0.0; 3];
+        let mut along_path = 0.0;
+        for (k, run) in self.top_runs.iter().enumerate() {
+            let Some(run) = run else { continue };
+            let (q, ends) = (&st.top_q[k], &ends[k]);
+            let motion =
+                RunMotion { q, qd: &st.top_qd[k], ends, v: v_fwd, reach: run.displacement_bound(q, ends) };
+            for wheel in &run.wheels[..run.wheel_count] {
+                let i = wheel.index;
+                let arm = (arms.cos[i], arms.sin[i]);
+                let Some(load) =
+                    run.wheel_load(&motion, wheel, arm, pass.theta_dot[i], &self.track, &mut lift[k])
+                else {
+                    continue;
+                };
+                // the arm's torque on the wheel's height, and its reaction on the hull at the wheel
+                let on_wheel = load.arm_torque * pass.dtheta_dz[i];
+                wheel_az[i] += on_wheel / self.wheels[i].unsprung_mass;
+                hull[0] -= on_wheel;
+                hull[1] -= pass.rw_y[i] * on_wheel;
+                hull[2] += pass.rw_x[i] * on_wheel;
+                along_path += load.along_path;
+            }
+        }
+        (hull, along_path)
+    }
+
     /// The free top runs' weights' moment on the hull (hull frame) as they hang in `st`: what
     /// reaches the hull from them at rest, in the static equilibrium and the modal analysis.
     // out of line: a vehicle without free top runs steps as if the code were not there
@@ -178,5 +228,50 @@ impl Model {
             }
         }
         weight
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::manoeuvre::Manoeuvre;
+    use crate::simulation::Simulation;
+
+    /// Over a 0.2 m half-round under both tracks at 8 km/h the `m113`'s top runs swing down in
+    /// their first mode (5.6 cm below their rest sag, at up to 0.76 m/s) onto the road wheels
+    /// rising under them, and rest on them: the pads stop them within a centimetre (the first
+    /// mode's 231 kg at 0.76 m/s on a 1.5 MN/m pad stops in v·√(m/k) ≈ 9 mm), where a run
+    /// passing through the wheels would go on by centimetres. At rest the runs hang clear of them.
+    #[test]
+    fn the_top_run_rests_on_the_road_wheels_it_meets() {
+        let mut v = crate::presets::m113();
+        v.engine = None;
+        let ground = terrain::ProfileBuilder::new(v.track.gauge, 60.0, 0.01)
+            .feature(terrain::Feature::HalfRound { radius: 0.2 }, terrain::Placement::both(20.0))
+            .build()
+            .unwrap();
+        let pad = v.track;
+        let mut sim = Simulation::new(v, ground, Manoeuvre::constant(8.0 / 3.6), Vec::new(), 1e-3).unwrap();
+        let depth = |energy: f64| (2.0 * energy / pad.pad_stiffness).sqrt();
+        let (mut deepest, mut at_rest, mut steps_resting): (f64, f64, usize) = (0.0, 0.0, 0);
+        for _ in 0..20_000 {
+            sim.step().unwrap();
+            let (model, st, arms) = (&sim.model, &sim.state, &sim.arms);
+            let (ends, _) = model.top_run_shapes(st, st.vel.x);
+            let mut resting = false;
+            for (k, run) in model.top_runs.iter().enumerate() {
+                let Some(run) = run else { continue };
+                for wheel in &run.wheels[..run.wheel_count] {
+                    let arm = (arms.cos[wheel.index], arms.sin[wheel.index]);
+                    let pressed = depth(run.wheel_energy(&st.top_q[k], &ends[k], wheel, arm, &pad));
+                    deepest = deepest.max(pressed);
+                    at_rest = at_rest.max(depth(run.wheel_energy(&run.rest, &ends[k], wheel, arm, &pad)));
+                    resting |= pressed > 0.0;
+                }
+            }
+            steps_resting += resting as usize;
+        }
+        assert!(steps_resting > 20, "the runs met the wheels in {steps_resting} steps only");
+        assert!(deepest < 0.01, "a wheel pressed {deepest} m into the run");
+        assert_eq!(at_rest, 0.0, "the wheels reach the run hanging at rest");
     }
 }
