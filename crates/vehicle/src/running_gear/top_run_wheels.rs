@@ -2,8 +2,9 @@
 //!
 //! **Why.** Without support rollers the top run passes a few centimetres above the road wheels'
 //! running surfaces (the `m113`'s third to fifth wheels 5.9–8.7 cm at design, less the run's
-//! sag), and a wheel rising on its arm over an obstacle reaches it: the run then rests on the
-//! wheel, which lifts it, and the two push each other through the wheel's tyre and the shoe's
+//! sag). Over an obstacle the wheels rise on their arms and the run swings down in its first
+//! mode (the `m113`'s by 5.6 cm over a 0.2 m half-round), and the two meet: the run then rests on
+//! the wheel, which lifts it, and they push each other through the wheel's tyre and the shoe's
 //! pad. A run that the wheels pass through instead swings free against the hull.
 //!
 //! **Law.** Wheel i's centre c = pivot − ℓ(cos θ, sin θ) in the run's side plane lies at
@@ -31,11 +32,11 @@ use super::track_contact::TrackParams;
 pub(crate) struct RunWheel {
     /// The wheel's index in the model's wheel order.
     pub index: usize,
-    /// m, the arm's pivot (hull x, z relative to the centre of mass) and length; the wheel's
-    /// radius plus half a shoe (its running surface to the run's pin line).
+    /// m, the arm's pivot (hull x, z relative to the centre of mass) and length; the radius the
+    /// run's pin line rests on the wheel at (its running surface plus half a shoe).
     pub pivot: (f64, f64),
     pub arm_length: f64,
-    pub reach: f64,
+    pub pin_line_radius: f64,
 }
 
 /// A wheel's pad pressed into the run, and how that depends on the coordinates.
@@ -70,7 +71,7 @@ pub(crate) struct RunMotion<'a> {
     pub v: f64,
     /// m, a bound on the run's displacement anywhere ([`TopRun::displacement_bound`]): a wheel
     /// whose top stays below it is clear without a look at the modes.
-    pub reach: f64,
+    pub bound: f64,
 }
 
 impl TopRun {
@@ -78,12 +79,12 @@ impl TopRun {
     /// `None` where the wheel is not under the run or clear of it.
     #[inline]
     fn gap(&self, run: &RunMotion, wheel: &RunWheel, (cos, sin): (f64, f64)) -> Option<Gap> {
-        let RunMotion { q, qd, ends: e, v, reach } = *run;
+        let RunMotion { q, qd, ends: e, v, bound } = *run;
         let l = wheel.arm_length;
         let rel = (wheel.pivot.0 - l * cos - self.start.0, wheel.pivot.1 - l * sin - self.start.1);
         let (d, n) = (self.direction, self.normal);
-        let height = rel.0 * n.0 + rel.1 * n.1 + wheel.reach;
-        if height <= -reach {
+        let height = rel.0 * n.0 + rel.1 * n.1 + wheel.pin_line_radius;
+        if height <= -bound {
             return None;
         }
         let xi = (rel.0 * d.0 + rel.1 * d.1) * self.inv_length;
@@ -160,7 +161,7 @@ impl TopRun {
         pad: &TrackParams,
     ) -> f64 {
         let still = [0.0; TOP_RUN_MAX_MODES];
-        let run = RunMotion { q, qd: &still, ends: e, v: 0.0, reach: self.displacement_bound(q, e) };
+        let run = RunMotion { q, qd: &still, ends: e, v: 0.0, bound: self.displacement_bound(q, e) };
         self.gap(&run, wheel, arm).map_or(0.0, |g| 0.5 * pad.pad_stiffness * g.depth * g.depth)
     }
 }
@@ -181,7 +182,7 @@ mod tests {
             phase: [(0.6f64.sin(), 0.6f64.cos()), (0.0, 1.0)],
             wavenumber,
         });
-        let wheel = RunWheel { index: 0, pivot: (-1.7, -0.081), arm_length: 0.33, reach: 0.335 };
+        let wheel = RunWheel { index: 0, pivot: (-1.7, -0.081), arm_length: 0.33, pin_line_radius: 0.335 };
         let mut pad = crate::presets::m113().track;
         pad.pad_damping = 0.0;
         (run, wheel, pad)
@@ -210,7 +211,7 @@ mod tests {
         let mut lift = [0.0; TOP_RUN_MAX_MODES];
         let ends = ends_at(s);
         let motion =
-            RunMotion { q: &q, qd: &still, ends: &ends, v: 0.0, reach: run.displacement_bound(&q, &ends) };
+            RunMotion { q: &q, qd: &still, ends: &ends, v: 0.0, bound: run.displacement_bound(&q, &ends) };
         let load = run.wheel_load(&motion, &wheel, arm(theta), 0.0, &pad, &mut lift).unwrap();
         let h = 1e-7;
         let modal_mass = 0.5 * run.mass_per_length * run.length;
@@ -250,7 +251,7 @@ mod tests {
         let mut lift = [0.0; TOP_RUN_MAX_MODES];
         let low = (0.6f64.cos(), 0.6f64.sin());
         let motion =
-            RunMotion { q: &q, qd: &q, ends: &ends, v: 1.0, reach: run.displacement_bound(&q, &ends) };
+            RunMotion { q: &q, qd: &q, ends: &ends, v: 1.0, bound: run.displacement_bound(&q, &ends) };
         assert!(run.wheel_load(&motion, &wheel, low, 0.0, &pad, &mut lift).is_none());
         assert_eq!(run.wheel_energy(&q, &ends, &wheel, low, &pad), 0.0);
         wheel.pivot.0 = 0.8;

@@ -320,7 +320,7 @@ fn top_run(
             index: i,
             pivot: (w.pivot.x, w.pivot.z),
             arm_length: w.station.arm_length,
-            reach: w.station.wheel_radius + 0.5 * track.shoe_thickness,
+            pin_line_radius: w.station.wheel_radius + 0.5 * track.shoe_thickness,
         };
     }
     run.wheel_count = belt.wheels;

@@ -187,7 +187,7 @@ impl Model {
             let Some(run) = run else { continue };
             let (q, ends) = (&st.top_q[k], &ends[k]);
             let motion =
-                RunMotion { q, qd: &st.top_qd[k], ends, v: v_fwd, reach: run.displacement_bound(q, ends) };
+                RunMotion { q, qd: &st.top_qd[k], ends, v: v_fwd, bound: run.displacement_bound(q, ends) };
             for wheel in &run.wheels[..run.wheel_count] {
                 let i = wheel.index;
                 let arm = (arms.cos[i], arms.sin[i]);
