@@ -6,7 +6,8 @@
 //! (or follows the pedals, [`crate::driver`]); the driving force FT at the track-ground contact
 //! tracks it, `FT = m·(v̇_cmd + k_v·(v_cmd − v) + k_s·(s_ref − s))` with `s_ref` the integral of
 //! `v_cmd`, within the grip of the tracks. Steering: differential track thrust, a yaw couple
-//! `I_zz·(k_r·(κ·v − ω_z) + k_ψ·heading error)` following the path's curvature κ(s) and heading.
+//! `I_zz·(k_r·(κ·v − ω_z) + k_ψ·heading error)` following the path's curvature κ(s) and heading,
+//! bounded where it is applied by what the grip can put on the ground (half a gauge times it).
 
 use crate::driver::DriverInput;
 use crate::manoeuvre::{Manoeuvre, Path, SPEED_COMMAND_TIME_CONSTANT};

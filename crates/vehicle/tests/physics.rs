@@ -461,3 +461,28 @@ fn steps_outside_min_step_and_max_step_are_refused() {
         assert!(Simulation::new(v, ground, Manoeuvre::constant(1.0), Vec::new(), dt).is_ok(), "dt = {dt}");
     }
 }
+
+/// Skid steering turns the hull by a couple of differential thrust, which the tracks can only
+/// put on the ground through their grip: on a path turning at 1/50 m, the `mbt` coasting at
+/// 5 m/s on level ground turns with it (ψ ≈ κ·v·t, 0.5 rad in 5 s, less the steering's lag),
+/// and with no grip it holds its heading (nothing else turns a symmetric hull on level ground).
+#[test]
+fn the_tracks_turn_the_hull_only_through_their_grip() {
+    let turned = |traction_coefficient: f64| {
+        let mut v = presets::mbt();
+        v.engine = None;
+        v.track.traction_coefficient = traction_coefficient;
+        let ground = terrain::Profile::flat(v.track.gauge, 60.0);
+        let path = Manoeuvre { curvature: vec![(0.0, 0.02)], ..Manoeuvre::constant(5.0) };
+        let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
+        let mut sim = Simulation::with_settings(v, ground, path, Vec::new(), smooth).unwrap();
+        for _ in 0..5000 {
+            sim.step().unwrap();
+        }
+        sim.sample().yaw
+    };
+    let gripping = turned(presets::mbt().track.traction_coefficient);
+    assert!(gripping > 0.3 && gripping < 0.5, "turned {gripping} rad on the path with grip");
+    let sliding = turned(0.0);
+    assert!(sliding.abs() < 1e-9, "turned {sliding} rad with no grip");
+}

@@ -172,8 +172,11 @@ impl Model {
             force += f;
             moment += m;
             ground += f;
-            // steering: a yaw couple from differential thrust
-            moment.z += drivetrain.yaw_couple(self.inertia[(2, 2)], st.s, v_fwd, (ex, ey), w.z);
+            // steering: a yaw couple from differential thrust, which the tracks' grip bounds as it
+            // does the thrust (one track pushing, the other pulling, half a gauge out)
+            let couple = drivetrain.yaw_couple(self.inertia[(2, 2)], st.s, v_fwd, (ex, ey), w.z);
+            let couple_grip = 0.5 * pad.gauge * grip;
+            moment.z += couple.max(-couple_grip).min(couple_grip);
         }
 
         // hull-frame loads: their moments stay in the hull frame, where the moment is wanted
