@@ -120,6 +120,26 @@ impl VehicleParams {
         [pitch_line(&self.front_wheel, front_is_sprocket), pitch_line(&self.rear_wheel, !front_is_sprocket)]
     }
 
+    /// The same vehicle with nothing that takes energy out or puts it in: every damper off (the
+    /// stations', the torsion arms', the pads', the tensioner's, the top runs'), no grip (so
+    /// neither the speed nor the steering controller does work) and no engine. Its mechanical
+    /// energy ([`crate::Simulation::energy`]) is then constant but for the integrator's error.
+    pub fn without_dissipation(&self) -> Self {
+        let mut v = self.clone();
+        for s in &mut v.stations {
+            s.damper = None;
+            s.torsion_damping = 0.0;
+        }
+        v.track.pad_damping = 0.0;
+        v.track.traction_coefficient = 0.0;
+        v.tensioner.damping = 0.0;
+        if let Some(top_run) = &mut v.top_run {
+            top_run.damping_ratio = 0.0;
+        }
+        v.engine = None;
+        v
+    }
+
     /// kg, everything that moves: hull, road wheels and arms, idlers and sprockets, both tracks.
     pub fn total_mass(&self) -> f64 {
         let stations: f64 = self.stations.iter().map(|s| s.wheel_mass + s.arm_mass).sum();

@@ -97,6 +97,25 @@ fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
     }
 }
 
+/// The energy's errors (J, at the same instants) of runs at `steps`, each half the one before:
+/// asserts each run's worst error is below 0.6 of the coarser run's (first order halves it), and
+/// returns per pair of runs the worst of what is left with the first order taken out
+/// (Richardson: twice the error at half the step less the error at the step).
+fn beyond_first_order(errors: &[Vec<f64>], steps: &[f64]) -> Vec<f64> {
+    let worst = |e: &[f64]| e.iter().fold(0.0f64, |w, x| w.max(x.abs()));
+    for (pair, dt) in errors.windows(2).zip(steps) {
+        let (coarse, fine) = (worst(&pair[0]), worst(&pair[1]));
+        assert!(
+            fine < 0.6 * coarse,
+            "energy error {coarse} J at {dt} s, {fine} J at half the step: not the step's"
+        );
+    }
+    errors
+        .windows(2)
+        .map(|pair| worst(&pair[1].iter().zip(&pair[0]).map(|(f, c)| 2.0 * f - c).collect::<Vec<_>>()))
+        .collect()
+}
+
 /// With every damper off and no grip (so no controller does work), the M113 coasting over a
 /// rough two-track road with its belt tensioned, its free top runs vibrating and the shoes'
 /// excitation on keeps its mechanical energy (kinetic, gravitational, torsion bars, stops, pads,
@@ -104,29 +123,17 @@ fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
 /// with the step: a force missing from the energy, or an energy missing from the forces, would
 /// not. Near a resonance of the undamped top runs (4 m/s passes the shoes at 26 Hz, beside the
 /// seventh string mode) the energy flowing into them leaves the integrator's first-order error
-/// growing with it, and its higher orders too (15 J at 0.1 ms here). With the first-order part taken
-/// out (Richardson: twice the error at half the step less the error at the step, at the same
-/// instants), what is left must fall faster than the step, halving after halving from 0.1 ms to
-/// 12.5 µs, until it is below 2e-5 of the kinetic energy, and be below that at the finest pair (an
-/// energy missing from the forces leaves a remainder that does not fall). Off resonance the
-/// remainder is 0.2 J at every pair, 2.4e-6 of the kinetic energy: a floor under the bound whose
-/// source is not known.
+/// growing with it, and its higher orders too. With the first-order part taken out (Richardson:
+/// twice the error at half the step less the error at the step, at the same instants), what is
+/// left must fall faster than the step, halving after halving from 0.1 ms to 12.5 µs, until it
+/// is below 2e-5 of the kinetic energy, and be below that at the finest pair (an energy missing
+/// from the forces leaves a remainder that does not fall). Here it falls five to six times a
+/// halving, as a second-order remainder does: 1.2, 0.24 and 0.04 J. (The instantaneous check,
+/// dE/dt along the equations themselves, is `simulation::energy`'s test.)
 #[test]
 fn energy_is_conserved_with_the_belt_and_the_shoes() {
-    let mut v = m113_without_engine();
-    for s in &mut v.stations {
-        s.damper = None;
-        s.torsion_damping = 0.0;
-    }
-    v.track.pad_damping = 0.0;
-    v.track.traction_coefficient = 0.0;
-    v.tensioner.damping = 0.0;
-    if let Some(top_run) = &mut v.top_run {
-        top_run.damping_ratio = 0.0;
-    }
-    // the same line on both tracks: no roll or yaw, which the (work-doing) yaw control would meet
-    let one = common::rough_road(v.track.gauge, 120.0, 256e-6, None);
-    let ground = terrain::Profile { gauge: one.gauge, left: one.left.clone(), right: one.left };
+    let v = presets::m113().without_dissipation();
+    let ground = common::rough_road(v.track.gauge, 120.0, 256e-6, None);
     let kinetic = 0.5 * presets::m113().total_mass() * 16.0;
     // the energy's error every 10 ms
     let drift = |dt: f64| {
@@ -150,19 +157,7 @@ fn energy_is_conserved_with_the_belt_and_the_shoes() {
     };
     let steps = [1e-4, 5e-5, 2.5e-5, 1.25e-5];
     let errors: Vec<Vec<f64>> = steps.iter().map(|&dt| drift(dt)).collect();
-    let worst = |e: &[f64]| e.iter().fold(0.0f64, |w, x| w.max(x.abs()));
-    for (pair, dt) in errors.windows(2).zip(steps) {
-        let (coarse, fine) = (worst(&pair[0]), worst(&pair[1]));
-        assert!(
-            fine < 0.6 * coarse,
-            "energy error {coarse} J at {dt} s, {fine} J at half the step: not the step's"
-        );
-    }
-    // the first-order part taken out, pair by pair
-    let remainders: Vec<f64> = errors
-        .windows(2)
-        .map(|pair| worst(&pair[1].iter().zip(&pair[0]).map(|(f, c)| 2.0 * f - c).collect::<Vec<_>>()))
-        .collect();
+    let remainders = beyond_first_order(&errors, &steps);
     let bound = 2e-5 * kinetic;
     for (pair, dt) in remainders.windows(2).zip(steps) {
         assert!(
@@ -360,4 +355,49 @@ fn modes_list_the_top_runs_string_modes() {
             }
         }
     }
+}
+
+/// Half-rounds under the left track alone load it along the path and not the right one, at a
+/// lateral lever: the hull's moment from them must be the gradient of the pads' energy, with the
+/// track lines running along the hull's heading (so yawing it moves no wheel along its line). With
+/// every damper off and no grip (no controller doing work), the `mbt` coasting over three of them
+/// keeps its mechanical energy up to the first-order integrator's error: its error halves with
+/// the step, and what is left with the first order taken out (Richardson, as above) is below 2e-5
+/// of the kinetic energy at the finest pair. A yaw moment that no energy accounts for leaves a
+/// remainder that does not fall.
+#[test]
+fn one_sided_obstacles_load_the_hull_without_making_or_losing_energy() {
+    let v = presets::mbt().without_dissipation();
+    let mut course = terrain::ProfileBuilder::new(v.track.gauge, 60.0, 0.01);
+    for at in [10.0, 14.0, 18.0] {
+        course = course.feature(terrain::Feature::HalfRound { radius: 0.1 }, terrain::Placement::left(at));
+    }
+    let ground = course.build().unwrap();
+    let speed = 4.0;
+    let kinetic = 0.5 * v.total_mass() * speed * speed;
+    let drift = |dt: f64| {
+        let mut sim =
+            Simulation::new(v.clone(), ground.clone(), Manoeuvre::constant(speed), Vec::new(), dt).unwrap();
+        let e0 = sim.energy();
+        let mut errors = Vec::new();
+        let mut roll: f64 = 0.0;
+        let per_sample = (0.01 / dt).round() as usize;
+        for step in 1..=(6.0 / dt).round() as usize {
+            sim.step().unwrap();
+            if step % per_sample == 0 {
+                errors.push(sim.energy() - e0);
+                roll = roll.max(sim.sample().roll.abs());
+            }
+        }
+        assert!(roll > 1f64.to_radians(), "the half-rounds rolled the hull by only {roll} rad at {dt} s");
+        errors
+    };
+    let steps = [1e-4, 5e-5, 2.5e-5];
+    let errors: Vec<Vec<f64>> = steps.iter().map(|&dt| drift(dt)).collect();
+    let finest = beyond_first_order(&errors, &steps)[1];
+    let bound = 2e-5 * kinetic;
+    assert!(
+        finest < bound,
+        "energy strayed by {finest} J beyond the step's first order (kinetic {kinetic} J)"
+    );
 }

@@ -30,7 +30,9 @@
 //!
 //! with a the hull's specific force at the run (acceleration less gravity; linear along it) and
 //! ẅ = ṡ²E' + s̈E + Σq̈ₙφₙ, E = ∂w/∂s the ends' shape; for the path distance s the generalised force
-//! −ρ∫(a·n + ẅ)E dx − T(e₁ − e₀)(e₁' − e₀')/L; and the hull feels −ρ∫ẅ n dx along the run. The
+//! −ρ∫(a·n + ẅ)E dx − T(e₁ − e₀)(e₁' − e₀')/L; and the hull feels −ρ∫ẅ n dx along the run, with
+//! the moment −ρ∫w·n × (a_p − g) dx of the displaced mass, a lever w·n off the line, carried with
+//! the line's acceleration a_p and weighing (`simulation/top_runs.rs`). The
 //! modal damping ζ is one ratio for every mode. The hull's acceleration in these equations is the
 //! previous evaluation's (a lag of one step, 1 ms against a 30 Hz mode's 33 ms; the run's modal
 //! masses are a few percent of the hull's, so the lag neither destabilises nor shows in the energy

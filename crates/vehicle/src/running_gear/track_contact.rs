@@ -111,7 +111,16 @@ impl TrackParams {
 /// without a second pass. Contact k (normal load n_k, ground slope σ_k, point p_k relative to the
 /// COM) carries traction `T·n_k/N` along the track, `(ex, ey, σ_k)/√(1 + σ_k²)`, a slope term
 /// `−σ_k·n_k` along the heading `h = (ex, ey, 0)`, and side force `S·n_k/N` along
-/// `l = (−ey, ex, 0)`. With `a_k = n_k/√(1 + σ_k²)`, the traction's force is
+/// `l = (−ey, ex, 0)`.
+///
+/// The slope terms are the gradient of the pads' energy, read on each track line at `s + p_k·h`:
+/// the lines run along the hull's heading, so yawing the hull moves no wheel along its line and
+/// the slope terms turn it by no yaw. Their moment is `p_k × (−σ_k·n_k·h)` less what that gives
+/// about the yaw's axis, `−σ_k·n_k·(p_k·l)·(tan θ·h + ẑ)` (θ the pitch; the heading turns by
+/// tan θ·δ when the hull turns by δ about h). A real track holds the hull against such moments by
+/// its lateral friction, the turning resistance μ_t·W·L/4 of skid steering (Wong, Theory of
+/// Ground Vehicles, "Steering of tracked vehicles"): tens of kN·m, against a few from a step
+/// under one track. With `a_k = n_k/√(1 + σ_k²)`, the traction's force is
 /// `(T/N)·(Σa·h + Σaσ·ẑ)` and its moment `(T/N)·(Σa·p × h + Σaσ·(p_y, −p_x, 0))`, so a handful
 /// of scalar and vector sums carry every contact.
 ///
@@ -183,9 +192,16 @@ impl<T: Lane> ContactSums<T> {
 
 impl ContactSums<f64> {
     /// Force and moment (about the COM) of traction `traction` and side force `side` (N),
-    /// shared in proportion to the normal loads, on a hull heading `(ex, ey)`.
+    /// shared in proportion to the normal loads, and of the slope terms, on a hull heading
+    /// `(ex, ey)` pitched to `pitch_tangent` (tan θ, positive nose down).
     #[inline]
-    pub fn tangential(&self, traction: f64, side: f64, ex: f64, ey: f64) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn tangential(
+        &self,
+        traction: f64,
+        side: f64,
+        (ex, ey): (f64, f64),
+        pitch_tangent: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         // the cross products with h = (ex, ey, 0) and l = (−ey, ex, 0) written out: their zero
         // components cost nothing
         let per_load = 1.0 / self.normal;
@@ -197,12 +213,14 @@ impl ContactSums<f64> {
         let [sx, sy, sz] = self.slope_load_point;
         let [lx, ly, lz] = self.load_point;
         let (rise_py, rise_px) = self.traction_rise_point;
-        // k·(p_a × h + Σaσ·(p_y, −p_x, 0)) − p_s × h + (S/N)·(p_n × l)
+        // k·(p_a × h + Σaσ·(p_y, −p_x, 0)) − p_s × h + (S/N)·(p_n × l) − (p_s·l)·(tan θ·h + ẑ),
+        // where −p_s × h about ẑ is +p_s·l: the slope terms' yaw drops out
         let z_lever = k * tz - sz;
+        let slope_lever = (sy * ex - sx * ey) * pitch_tangent;
         let moment = Vector3::new(
-            k * rise_py - z_lever * ey - side_per_load * lz * ex,
-            z_lever * ex - k * rise_px - side_per_load * lz * ey,
-            k * (tx * ey - ty * ex) - (sx * ey - sy * ex) + side_per_load * (lx * ex + ly * ey),
+            k * rise_py - z_lever * ey - side_per_load * lz * ex - slope_lever * ex,
+            z_lever * ex - k * rise_px - side_per_load * lz * ey - slope_lever * ey,
+            k * (tx * ey - ty * ex) + side_per_load * (lx * ex + ly * ey),
         );
         (force, moment)
     }
@@ -214,7 +232,8 @@ mod tests {
 
     /// The sums carry exactly the per-contact forces their definition gives: traction T·n_k/N
     /// along the track (ex, ey, σ_k)/√(1 + σ_k²) and side force S·n_k/N along the lateral at the
-    /// contact point, and −σ_k·n_k along the heading at the wheel's centre (0.3 m above it here).
+    /// contact point, and −σ_k·n_k along the heading at the wheel's centre (0.3 m above it here),
+    /// less that one's moment about the yaw's axis (tan θ·h + ẑ).
     #[test]
     fn contact_sums_give_the_per_contact_forces() {
         let contacts = [
@@ -229,7 +248,8 @@ mod tests {
         for &(n, sigma, p) in &contacts {
             sums.add(n, sigma, [p.x, p.y, p.z], p.z + 0.3);
         }
-        let (force, moment) = sums.tangential(traction, side, ex, ey);
+        let pitch_tangent = 0.15;
+        let (force, moment) = sums.tangential(traction, side, (ex, ey), pitch_tangent);
         let total: f64 = contacts.iter().map(|c| c.0).sum();
         let (mut force_ref, mut moment_ref) = (Vector3::zeros(), Vector3::zeros());
         for &(n, sigma, p) in &contacts {
@@ -237,8 +257,12 @@ mod tests {
             let at_ground =
                 along_track * (traction * n / total) + Vector3::new(-ey, ex, 0.0) * (side * n / total);
             let at_centre = -Vector3::new(ex, ey, 0.0) * (sigma * n);
+            let centre = p + Vector3::new(0.0, 0.0, 0.3);
+            // less its moment about the yaw's axis: the lines turn with the heading
+            let lateral = centre.dot(&Vector3::new(-ey, ex, 0.0));
+            let yaw_axis = Vector3::new(pitch_tangent * ex, pitch_tangent * ey, 1.0);
             force_ref += at_ground + at_centre;
-            moment_ref += p.cross(&at_ground) + (p + Vector3::new(0.0, 0.0, 0.3)).cross(&at_centre);
+            moment_ref += p.cross(&at_ground) + centre.cross(&at_centre) - yaw_axis * (sigma * n * lateral);
         }
         assert!((force - force_ref).norm() < 1e-9 * force_ref.norm(), "{force} vs {force_ref}");
         assert!((moment - moment_ref).norm() < 1e-9 * moment_ref.norm(), "{moment} vs {moment_ref}");

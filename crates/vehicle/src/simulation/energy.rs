@@ -80,3 +80,92 @@ impl Model {
         e
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::SVector;
+    use numerics::ode::OdeSystem;
+
+    use super::super::reference::Reference;
+    use super::super::state::{State, STATE_LEN};
+    use super::super::Simulation;
+    use crate::manoeuvre::Manoeuvre;
+    use crate::presets;
+
+    /// With every damper off and no grip, each force is the gradient of an energy, so along the
+    /// model's own equations (the reference integrator's right-hand side, exact arm geometry) the
+    /// mechanical energy does not change: dE/dt = ∇E·ẏ = 0 at every instant, whatever any
+    /// integrator does with it. Checked by central differences of [`Model::energy`] along ẏ at
+    /// every millisecond of each preset coasting over half-rounds under its left track, which load
+    /// the wheels along the path at a lateral lever and pitch and roll the hull (belt, shoes, the
+    /// hull wheels' pads, and the `m113`'s free top runs in play): |dE/dt| averages below 1e-7 of
+    /// the largest rate at which the hull's and wheels' kinetic energy changes there (0.02 W
+    /// against 0.7 to 1 MW), and stays below 1e-5 of it at the worst instant, where a difference
+    /// straddles a kink of an envelope or a shoe joint's dip (5 W). A force no energy accounts
+    /// for, or an energy no force follows, gives dE/dt of the order of the power it carries: a
+    /// yaw moment of the slope loads, which no energy accounts for when the track lines turn with
+    /// the heading, averaged 176 W here (2.6 kW at worst) on the `mbt`, and the top runs'
+    /// displaced mass carried without its lever 0.9 W (24 W) on the `m113`.
+    #[test]
+    fn the_energy_does_not_change_along_the_equations_of_motion() {
+        for preset in [presets::mbt(), presets::m113()] {
+            energy_rate_over_one_sided_half_rounds(preset.without_dissipation());
+        }
+    }
+
+    fn energy_rate_over_one_sided_half_rounds(v: crate::params::VehicleParams) {
+        let mut course = terrain::ProfileBuilder::new(v.track.gauge, 40.0, 0.01);
+        for at in [8.0, 11.0] {
+            course =
+                course.feature(terrain::Feature::HalfRound { radius: 0.1 }, terrain::Placement::left(at));
+        }
+        let dt = 1e-4;
+        let name = v.name.clone();
+        let mut sim =
+            Simulation::new(v, course.build().unwrap(), Manoeuvre::constant(4.0), Vec::new(), dt).unwrap();
+        let (mut worst_rate, mut kinetic_rate): (f64, f64) = (0.0, 0.0);
+        let (steps, every) = (40_000, 10);
+        let mut mean_abs = 0.0;
+        for step in 1..=steps {
+            sim.step().unwrap();
+            if step % every != 0 {
+                continue;
+            }
+            let t = sim.time();
+            let system = Reference { model: &sim.model, step: (t, t), start: &sim.rates };
+            let y = sim.state.as_vector();
+            let rate = system.derivative(t, &y);
+            let energy = |y: &SVector<f64, STATE_LEN>| {
+                let st = State::from_vector(y);
+                sim.model.energy(&st, &sim.model.exact_arms(&st))
+            };
+            // s along ẏ: short beside every motion here, long enough that the energy's rounding
+            // over the difference stays below the averages above
+            let eps = 1e-6;
+            let de_dt = (energy(&(y + rate * eps)) - energy(&(y - rate * eps))) / (2.0 * eps);
+            mean_abs += de_dt.abs() * every as f64 / steps as f64;
+            worst_rate = worst_rate.max(de_dt.abs());
+            // the power into the hull's and wheels' motion, the energy flow dE/dt must balance
+            let st = &sim.state;
+            let m = &sim.model;
+            let hull = m.horizontal_mass * (st.vel.x * rate[7] + st.vel.y * rate[8])
+                + m.hull_mass * st.vel.z * rate[9]
+                + st.omega.dot(&(m.inertia * nalgebra::Vector3::new(rate[10], rate[11], rate[12])));
+            let wheels: f64 = (0..m.n())
+                .map(|i| {
+                    m.wheels[i].unsprung_mass * st.wheel_vz[i] * rate[13 + crate::params::MAX_WHEELS + i]
+                })
+                .sum();
+            kinetic_rate = kinetic_rate.max((hull + wheels).abs());
+        }
+        assert!(kinetic_rate > 1e3, "{name}: the half-rounds moved the hull little: {kinetic_rate} W");
+        assert!(
+            mean_abs < 1e-7 * kinetic_rate,
+            "{name}: |dE/dt| averaged {mean_abs} W, with the kinetic energy changing at up to {kinetic_rate} W"
+        );
+        assert!(
+            worst_rate < 1e-5 * kinetic_rate,
+            "{name}: dE/dt reached {worst_rate} W, with the kinetic energy changing at up to {kinetic_rate} W"
+        );
+    }
+}

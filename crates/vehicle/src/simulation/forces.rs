@@ -168,7 +168,8 @@ impl Model {
         let side = (-pad.side_slip_damping * v_lat).max(-grip).min(grip);
         let mut ground = Vector3::new(0.0, 0.0, normal_sum);
         if normal_sum > 0.0 {
-            let (f, m) = contacts.tangential(traction, side, ex, ey);
+            let pitch_tangent = -r[(2, 0)] / (r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]).sqrt();
+            let (f, m) = contacts.tangential(traction, side, (ex, ey), pitch_tangent);
             force += f;
             moment += m;
             ground += f;

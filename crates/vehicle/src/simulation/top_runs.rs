@@ -43,6 +43,10 @@ struct Round {
     free: FreeModes,
     /// −ρ∫w and −ρ∫x·w: the displaced mass and its moment along the run.
     mass: [f64; 2],
+    /// −ρ∫w·p (m, hull frame; p the run's line from the COM) and its centripetal acceleration
+    /// ω × (ω × ·): where the displaced mass is carried.
+    mass_point: Vector3<f64>,
+    mass_point_turning: Vector3<f64>,
     /// N and N·m (hull frame): the displaced mass's pull from the rotation's terms that do not
     /// involve α (ω × (ω × w·n), Coriolis 2ω × ẇ·n), on the line and its moment along it, and its
     /// weight's moment.
@@ -104,10 +108,13 @@ impl Model {
             let rho = run.mass_per_length;
             let turning = omega.cross(&omega.cross(&normal));
             let coriolis = omega.cross(&normal) * 2.0;
+            let mass_point = start * (-rho * w) + along * (-rho * xw);
             rounds[k] = Round {
                 normal,
                 start,
                 along,
+                mass_point,
+                mass_point_turning: omega.cross(&omega.cross(&mass_point)),
                 ends_lever: [start.cross(&normal), end.cross(&normal)],
                 ends_fixed: [
                     centripetal(&start) - gravity.dot(&normal),
@@ -145,9 +152,13 @@ impl Model {
                 let on_line_moment = spin * c.mass[1] + c.fixed_pull_moment;
                 let on_hull = n * load.normal_force + on_line;
                 pull += on_hull;
+                // and the displaced mass, a lever w·n off the line, is carried along with the
+                // line's own acceleration there, a + α × p + ω × (ω × p)
+                let carried = body_accel * c.mass[0] + alpha.cross(&c.mass_point) + c.mass_point_turning;
                 pull_moment += c.start.cross(&on_hull)
                     + c.along.cross(&(n * load.moment_about_start + on_line_moment))
-                    + c.weight_moment;
+                    + c.weight_moment
+                    + n.cross(&carried);
                 along_path += load.along_path;
             }
             let path_pull = Vector3::new(along_path * ex, along_path * ey, 0.0);
