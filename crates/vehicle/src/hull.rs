@@ -94,9 +94,17 @@ pub(crate) fn rotation(q: &Quaternion<f64>) -> Matrix3<f64> {
 /// horizontal part of its x axis.
 #[inline]
 pub(crate) fn heading(r: &Matrix3<f64>) -> (f64, f64) {
+    heading_and_pitch_tangent(r).0
+}
+
+/// [`heading`], and the tangent of the pitch (positive nose down): the x axis's fall over its
+/// horizontal part, which the heading's normalisation has at hand.
+#[inline]
+pub(crate) fn heading_and_pitch_tangent(r: &Matrix3<f64>) -> ((f64, f64), f64) {
     let (hx, hy) = (r[(0, 0)], r[(1, 0)]);
-    let inv_n = 1.0 / (hx * hx + hy * hy).sqrt();
-    (hx * inv_n, hy * inv_n)
+    let horizontal = (hx * hx + hy * hy).sqrt();
+    let inv_n = 1.0 / horizontal;
+    ((hx * inv_n, hy * inv_n), -r[(2, 0)] / horizontal)
 }
 
 /// Quaternion of R = Rz(yaw)·Ry(pitch)·Rx(roll).

@@ -76,12 +76,12 @@ impl VehicleParams {
         self.sprocket.validate()?;
         // what rolls on the ground: the track's outer face round every wheel
         let half = 0.5 * self.track.shoe_thickness;
-        let wheels = self
+        let mut wheels = self
             .stations
             .iter()
             .map(|s| s.wheel_radius + self.track.shoe_thickness)
             .chain(self.hull_wheel_pitch_radii().map(|r| r + half));
-        if let Some(r) = wheels.into_iter().find(|r| *r > crate::error::MAX_ROLLING_RADIUS) {
+        if let Some(r) = wheels.find(|r| *r > crate::error::MAX_ROLLING_RADIUS) {
             return Err(VehicleError::param(
                 "track.shoe_thickness",
                 format!(
@@ -113,10 +113,14 @@ impl VehicleParams {
     /// surface plus half a shoe, the pins sitting at the shoe's mid-thickness as they do round the
     /// road wheels. The track's outer face, what meets the ground, is half a shoe further out.
     pub fn hull_wheel_pitch_radii(&self) -> [f64; 2] {
-        let half = 0.5 * self.track.shoe_thickness;
         let front_is_sprocket = self.sprocket.end == TrackEnd::Front;
-        let pitch_line =
-            |hw: &HullWheelParams, is_sprocket: bool| hw.radius + if is_sprocket { 0.0 } else { half };
+        let pitch_line = |hw: &HullWheelParams, is_sprocket: bool| {
+            if is_sprocket {
+                hw.radius
+            } else {
+                self.track.pin_line_radius(hw.radius)
+            }
+        };
         [pitch_line(&self.front_wheel, front_is_sprocket), pitch_line(&self.rear_wheel, !front_is_sprocket)]
     }
 

@@ -1,6 +1,7 @@
 //! Running gear: road-wheel stations (trailing arm, torsion bar, damper, stops), the track (its
 //! contact with the ground on the rolling envelope, the tensioned belt, the shoes' pitch
-//! excitation, the free top run's string modes and its rest on the road wheels), the idler on its tensioner and the drive sprocket.
+//! excitation, the free top run's string modes and its rest on the road wheels), the idler on its
+//! tensioner and the drive sprocket.
 
 pub(crate) mod belt_lanes;
 pub mod idler;

@@ -92,6 +92,12 @@ impl TrackParams {
         self.shoe_count as f64 * self.shoe_pitch
     }
 
+    /// m, the radius of the track's pin line round a wheel whose running surface has radius
+    /// `running_radius`: the pins sit at the shoe's mid-thickness.
+    pub fn pin_line_radius(&self, running_radius: f64) -> f64 {
+        running_radius + 0.5 * self.shoe_thickness
+    }
+
     /// kg/m, the track's mass per metre of loop.
     pub fn mass_per_length(&self) -> f64 {
         self.shoe_mass / self.shoe_pitch

@@ -12,7 +12,7 @@ use super::model::Model;
 use super::state::{Rates, State};
 use super::top_runs::HullFrame;
 use crate::drivetrain::Drivetrain;
-use crate::hull::{heading, rotation};
+use crate::hull::{heading_and_pitch_tangent, rotation};
 use crate::params::GRAVITY;
 use crate::running_gear::road_wheels::{Arms, HullPose};
 use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
@@ -117,7 +117,7 @@ impl Model {
         let r = rotation(&st.quat);
         out.overturned = self.overturned(&r);
         let w = r * st.omega;
-        let (ex, ey) = heading(&r);
+        let ((ex, ey), pitch_tangent) = heading_and_pitch_tangent(&r);
         let v_fwd = st.vel.x * ex + st.vel.y * ey;
         let v_lat = st.vel.y * ex - st.vel.x * ey;
         let (r31, r33) = (r[(2, 0)], r[(2, 2)]);
@@ -168,7 +168,6 @@ impl Model {
         let side = (-pad.side_slip_damping * v_lat).max(-grip).min(grip);
         let mut ground = Vector3::new(0.0, 0.0, normal_sum);
         if normal_sum > 0.0 {
-            let pitch_tangent = -r[(2, 0)] / (r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]).sqrt();
             let (f, m) = contacts.tangential(traction, side, (ex, ey), pitch_tangent);
             force += f;
             moment += m;

@@ -167,11 +167,10 @@ impl MassLayout {
             track_per_road_wheel = on_ground / n as f64;
             // the rest along the top run, round the two hull wheels and down the end spans, at
             // the track's pitch line
-            let half = 0.5 * track.shoe_thickness;
             let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
             let [fr, br] = vehicle.hull_wheel_pitch_radii();
             let (fc, bc) = ((f.x, f.z), (b.x, b.z));
-            let wr = radius + half;
+            let wr = track.pin_line_radius(radius);
             let (top, top_length) = tangent(bc, br, fc, fr);
             let (front_span, front_length) = tangent(fc, fr, centres[0], wr);
             let (rear_span, rear_length) = tangent(centres[n - 1], wr, bc, br);
@@ -220,7 +219,6 @@ fn belt_side(
     shoes: bool,
 ) -> BeltSide {
     let track = &vehicle.track;
-    let half = 0.5 * track.shoe_thickness;
     let at = |p: &HullWheelParams| (p.x - com.x, p.z - com.z);
     let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
     let pitch_radii = vehicle.hull_wheel_pitch_radii();
@@ -234,7 +232,12 @@ fn belt_side(
             .iter()
             .map(|w| {
                 let s = &w.station;
-                ((w.pivot.x, w.pivot.z), s.arm_length, s.static_arm_angle, s.wheel_radius + half)
+                (
+                    (w.pivot.x, w.pivot.z),
+                    s.arm_length,
+                    s.static_arm_angle,
+                    track.pin_line_radius(s.wheel_radius),
+                )
             })
             .collect(),
     };
@@ -320,7 +323,7 @@ fn top_run(
             index: i,
             pivot: (w.pivot.x, w.pivot.z),
             arm_length: w.station.arm_length,
-            pin_line_radius: w.station.wheel_radius + 0.5 * track.shoe_thickness,
+            pin_line_radius: track.pin_line_radius(w.station.wheel_radius),
         };
     }
     run.wheel_count = belt.wheels;
