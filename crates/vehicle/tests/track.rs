@@ -116,6 +116,30 @@ fn beyond_first_order(errors: &[Vec<f64>], steps: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The energy's error (J) from its start every 10 ms of `seconds` at `speed` (m/s) over `ground`
+/// at the step `dt`, `watch` shown the simulation at the start and after every step.
+fn energy_errors(
+    v: &VehicleParams,
+    ground: &terrain::Profile,
+    (speed, seconds, dt): (f64, f64, f64),
+    mut watch: impl FnMut(&Simulation),
+) -> Vec<f64> {
+    let mut sim =
+        Simulation::new(v.clone(), ground.clone(), Manoeuvre::constant(speed), Vec::new(), dt).unwrap();
+    let e0 = sim.energy();
+    let mut errors = Vec::new();
+    let per_sample = (0.01 / dt).round() as usize;
+    watch(&sim);
+    for step in 1..=(seconds / dt).round() as usize {
+        sim.step().unwrap();
+        watch(&sim);
+        if step % per_sample == 0 {
+            errors.push(sim.energy() - e0);
+        }
+    }
+    errors
+}
+
 /// With every damper off and no grip (so no controller does work), the M113 coasting over a
 /// rough two-track road with its belt tensioned, its free top runs vibrating and the shoes'
 /// excitation on keeps its mechanical energy (kinetic, gravitational, torsion bars, stops, pads,
@@ -137,21 +161,14 @@ fn energy_is_conserved_with_the_belt_and_the_shoes() {
     let kinetic = 0.5 * presets::m113().total_mass() * 16.0;
     // the energy's error every 10 ms
     let drift = |dt: f64| {
-        let mut sim =
-            Simulation::new(v.clone(), ground.clone(), Manoeuvre::constant(4.0), Vec::new(), dt).unwrap();
-        let e0 = sim.energy();
-        let mut errors = Vec::new();
-        let mut tension_swing: f64 = 0.0;
-        let t0 = sim.track_tension()[0];
-        let per_sample = (0.01 / dt).round() as usize;
-        for step in 1..=(6.0 / dt).round() as usize {
-            sim.step().unwrap();
-            if step % per_sample == 0 {
-                errors.push(sim.energy() - e0);
-            }
-            tension_swing = tension_swing.max((sim.track_tension()[0] - t0).abs());
-        }
-        assert!(sim.sample().s > 20.0, "coasted only {} m", sim.sample().s);
+        let (mut rest_tension, mut tension_swing, mut coasted) = (None, 0.0f64, 0.0);
+        let errors = energy_errors(&v, &ground, (4.0, 6.0, dt), |sim| {
+            let tension = sim.track_tension()[0];
+            let rest = *rest_tension.get_or_insert(tension);
+            tension_swing = tension_swing.max((tension - rest).abs());
+            coasted = sim.sample().s;
+        });
+        assert!(coasted > 20.0, "coasted only {coasted} m");
         assert!(tension_swing > 500.0, "the belt's tension hardly moved: {tension_swing} N");
         errors
     };
@@ -376,19 +393,9 @@ fn one_sided_obstacles_load_the_hull_without_making_or_losing_energy() {
     let speed = 4.0;
     let kinetic = 0.5 * v.total_mass() * speed * speed;
     let drift = |dt: f64| {
-        let mut sim =
-            Simulation::new(v.clone(), ground.clone(), Manoeuvre::constant(speed), Vec::new(), dt).unwrap();
-        let e0 = sim.energy();
-        let mut errors = Vec::new();
         let mut roll: f64 = 0.0;
-        let per_sample = (0.01 / dt).round() as usize;
-        for step in 1..=(6.0 / dt).round() as usize {
-            sim.step().unwrap();
-            if step % per_sample == 0 {
-                errors.push(sim.energy() - e0);
-                roll = roll.max(sim.sample().roll.abs());
-            }
-        }
+        let errors =
+            energy_errors(&v, &ground, (speed, 6.0, dt), |sim| roll = roll.max(sim.sample().roll.abs()));
         assert!(roll > 1f64.to_radians(), "the half-rounds rolled the hull by only {roll} rad at {dt} s");
         errors
     };

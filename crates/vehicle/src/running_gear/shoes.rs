@@ -19,7 +19,7 @@
 //! number), so they are not in phase.
 //!
 //! **Sprocket and idler: the polygon effect.** A shoe pitch round a wheel of pitch radius R with
-//! N pitches round it (the sprocket's teeth; 2πR/p shoes for an idler) is a chord, sagging
+//! N pitches round it (the sprocket's teeth; π / asin(p/2R) chords for an idler) is a chord, sagging
 //! δ = R(1 − cos(π/N)) inside the circle at its middle. As the track passes, the point where the
 //! lower span leaves the wheel moves in and out by that sag once per shoe: with a pin there the
 //! span leaves from the pitch circle, half a pitch on from a link's middle, δ inside it. The links
@@ -27,9 +27,10 @@
 //! radius R − δ·½(1 − cos 2π(s/p + ψ)). The span's angle, and with it the belt's pull on the first
 //! (last) road wheel and on the sprocket (idler), swing at the meshing frequency v/p; the loop's
 //! length changes only to second order (∂L/∂R of a span is its turn from the design direction).
-//! The sprocket's phase ψ is 0 and the idler's the track's length in pitches from the idler's
-//! lower span round the idler, along the top run and round the sprocket to the sprocket's lower
-//! span: a pin leaves the one that much later than it arrives at the other.
+//! The sprocket's phase ψ is 0 and the idler's the shoe pitches of track from the idler's lower
+//! span round the idler, along the top run and round the sprocket to the sprocket's lower span
+//! (round a wheel, its turn over one pitch's; along the run, its length over p): a pin leaves the
+//! one that much later than it arrives at the other.
 //!
 //! Source: the chordal action of roller chains and tracks (e.g. Wong, *Theory of Ground
 //! Vehicles*, ch. on tracked vehicles; Chrono's single-pin track, shoes as rigid links, shows the
@@ -85,12 +86,11 @@ pub(crate) struct PolygonEffect {
 
 impl PolygonEffect {
     /// For a track of `pitch` (m) round the front and rear hull wheels of pitch radii `radius`
-    /// (m) with `pitches` shoe pitches round each, and `between` (m) of track from the rear
-    /// wheel's lower span to the front one's over the top (both wraps and the top run).
+    /// (m) with `pitches` shoe pitches round each, and `between` shoe pitches of track from the
+    /// rear wheel's lower span to the front one's over the top (both wraps and the top run).
     pub fn new(pitch: f64, radius: [f64; 2], pitches: [f64; 2], between: f64) -> Self {
         let sag = |k: usize| chord_sag(radius[k], pitches[k]);
-        let turns = between / pitch;
-        let phase = 2.0 * std::f64::consts::PI * (turns - turns.floor());
+        let phase = 2.0 * std::f64::consts::PI * (between - between.floor());
         PolygonEffect {
             per_pitch: 1.0 / pitch,
             wavenumber: 2.0 * std::f64::consts::PI / pitch,
@@ -127,6 +127,14 @@ impl PolygonEffect {
             (sag, slope)
         })
     }
+}
+
+/// The shoe pitches that go once round a pin line of radius `radius` (m) with pins `pitch` (m)
+/// apart, π / asin(p / 2r): both pins of a shoe sit on the line, so a pitch turns the track by
+/// 2 asin(p / 2r) round it, a little more than the arc p / r. A sprocket's pitch circle holds its
+/// teeth's number; round a smooth idler it need not be a whole number.
+pub(crate) fn pitches_round(pitch: f64, radius: f64) -> f64 {
+    std::f64::consts::PI / (0.5 * pitch / radius).min(1.0).asin()
 }
 
 /// m, the chordal sag R(1 − cos(π/N)) of a shoe pitch round a wheel of pitch radius `radius` (m)
@@ -191,6 +199,24 @@ mod tests {
         }
         // no gap: no dip
         assert_eq!(joint_dip(0.0, 0.0, 0.0, p), (0.0, -0.0));
+    }
+
+    /// Round a circle, a chord of length p sags by the sagitta r − √(r² − p²/4); the pitch circle
+    /// of an N-tooth sprocket, p / (2 sin(π/N)), holds N pitches.
+    #[test]
+    fn the_pitches_round_a_pin_line_are_chords_of_one_pitch() {
+        let p = 0.154;
+        for r in [0.0771f64, 0.2, 0.285, 0.6] {
+            let sagitta = r - (r * r - 0.25 * p * p).sqrt();
+            let sag = chord_sag(r, pitches_round(p, r));
+            assert!((sag - sagitta).abs() < 1e-12 * r, "r = {r}: {sag} vs {sagitta}");
+            assert!(pitches_round(p, r) < 2.0 * std::f64::consts::PI * r / p);
+        }
+        for teeth in [3, 10, 12, 13] {
+            let pitch_circle = p / (2.0 * (std::f64::consts::PI / teeth as f64).sin());
+            let n = pitches_round(p, pitch_circle);
+            assert!((n - teeth as f64).abs() < 1e-12, "{teeth}: {n}");
+        }
     }
 
     #[test]

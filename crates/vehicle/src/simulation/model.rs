@@ -20,7 +20,7 @@ use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE, MAX_WHEELS};
 use crate::running_gear::belt_lanes::BeltLanes;
 use crate::running_gear::idler::HullWheel;
 use crate::running_gear::road_wheels::{Arms, RoadWheels};
-use crate::running_gear::shoes::{chord_sag, PolygonEffect};
+use crate::running_gear::shoes::{chord_sag, pitches_round, PolygonEffect};
 use crate::running_gear::top_run::{TopRun, TopRunEnds, TOP_RUN_MAX_MODES};
 use crate::running_gear::top_run_wheels::RunWheel;
 use crate::running_gear::track_belt::{tangent, BeltGeometry, BeltSide};
@@ -252,20 +252,19 @@ fn belt_side(
     if shoes {
         let (top, top_run) =
             tangent(geometry.rear, geometry.rear_radius, geometry.front, geometry.front_radius);
-        let [front_wrap, rear_wrap] =
-            hull_wheel_wraps(&belt, top, [geometry.front_radius, geometry.rear_radius]);
+        let [front_wrap, rear_wrap] = hull_wheel_wrap_pitches(vehicle, &belt, top);
         belt.polygon = Some(PolygonEffect::new(
             track.shoe_pitch,
             pitch_radii,
             hull_wheel_pitches(vehicle),
-            rear_wrap + top_run + front_wrap,
+            rear_wrap + top_run / track.shoe_pitch + front_wrap,
         ));
     }
     belt
 }
 
 /// Shoe pitches round the front and rear hull wheels: the sprocket's teeth, and round the idler
-/// its pitch line's circumference over the shoe pitch.
+/// as many chords of one pitch as its pin line holds.
 fn hull_wheel_pitches(vehicle: &VehicleParams) -> [f64; 2] {
     let track = &vehicle.track;
     let front_is_sprocket = vehicle.sprocket.end == TrackEnd::Front;
@@ -274,18 +273,23 @@ fn hull_wheel_pitches(vehicle: &VehicleParams) -> [f64; 2] {
         if is_sprocket {
             vehicle.sprocket.teeth as f64
         } else {
-            2.0 * std::f64::consts::PI * radius / track.shoe_pitch
+            pitches_round(track.shoe_pitch, radius)
         }
     };
     [pitches(radii[0], front_is_sprocket), pitches(radii[1], !front_is_sprocket)]
 }
 
-/// m, the track wrapped at design round the front hull wheel (from the top run, direction `top`,
-/// to the belt's first span) and round the rear one (from its last span to the top run), of
-/// pitch-line radii `radius` (front, rear).
-fn hull_wheel_wraps(belt: &BeltSide, top: (f64, f64), radius: [f64; 2]) -> [f64; 2] {
+/// Shoe pitches in the track wrapped at design round the front hull wheel (from the top run,
+/// direction `top`, to the belt's first span) and round the rear one (from its last span to the
+/// top run): each wrap's turn over the turn of one pitch round that wheel. Counted so, not as the
+/// wrap's arc over the pitch, since the pins round a wheel are the corners of a polygon of chords
+/// p, not points on a circle p apart (a 10-tooth sprocket's half wrap is 5 pitches, where its arc
+/// is 5.08 of them).
+fn hull_wheel_wrap_pitches(vehicle: &VehicleParams, belt: &BeltSide, top: (f64, f64)) -> [f64; 2] {
     let spans = &belt.design_direction;
-    [radius[0] * clockwise_turn(top, spans[0]), radius[1] * clockwise_turn(spans[belt.wheels], top)]
+    let turns = [clockwise_turn(top, spans[0]), clockwise_turn(spans[belt.wheels], top)];
+    let pitches = hull_wheel_pitches(vehicle);
+    std::array::from_fn(|k| turns[k] * pitches[k] / std::f64::consts::TAU)
 }
 
 /// rad, the turn clockwise (seen from the left) from the direction `arriving` to `leaving`, in
@@ -331,14 +335,14 @@ fn top_run(
         let pitch = track.shoe_pitch;
         let [front_pitches, rear_pitches] = hull_wheel_pitches(vehicle);
         // the wrap from the top run round the front wheel to the first span
-        let [front_wrap, _] = hull_wheel_wraps(belt, run.direction, [fr, br]);
+        let [front_wrap, _] = hull_wheel_wrap_pitches(vehicle, belt, run.direction);
         // a point of the track reaches the lower span's departure a wrap after the top run's
         // arrival, and that a top run after its departure from the rear wheel: the ends' phases in
         // pitches from the sprocket's lower span (`PolygonEffect`'s phase 0)
         let phase = numerics::trig::sin_cos_turns;
         run.ends = Some(TopRunEnds {
             sag: [chord_sag(br, rear_pitches), chord_sag(fr, front_pitches)],
-            phase: [phase((front_wrap + run.length) / pitch), phase(front_wrap / pitch)],
+            phase: [phase(front_wrap + run.length / pitch), phase(front_wrap)],
             wavenumber: 2.0 * std::f64::consts::PI / pitch,
         });
     }
