@@ -45,6 +45,10 @@ fn presets_start_level_at_rest_and_the_seat_reads_gravity() {
         let mut v = presets::by_name(name).unwrap();
         v.engine = None;
         let derived = v.stations.iter().all(|s| s.preload.is_none());
+        // a right track resting at another tension pulls its side down by another force through
+        // the span angles: the `m113`'s right track, slacker, lets that side stand higher (as
+        // Chrono's chassis stands 8–25 mm higher above its right road wheels than its left)
+        let roll_bound = if v.tensioner.right_preload.is_some() { 0.01 } else { 1e-3 };
         let ground = flat(&v);
         let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
         let sim = Simulation::with_settings(v, ground, Manoeuvre::constant(0.0), Vec::new(), smooth).unwrap();
@@ -52,7 +56,7 @@ fn presets_start_level_at_rest_and_the_seat_reads_gravity() {
         // level up to the pads' unequal compression under unequal wheel loads (a few mm over the
         // track length); with given preloads, upright
         let pitch_bound = if derived { 5e-3 } else { 0.05 };
-        assert!(s.pitch.abs() < pitch_bound && s.roll.abs() < 1e-3, "{name}: {s:?}");
+        assert!(s.pitch.abs() < pitch_bound && s.roll.abs() < roll_bound, "{name}: {s:?}");
         // gravity seen in the (slightly pitched) hull frame: (−g sin p, g sin r cos p, g cos r cos p)
         let g = 9.81;
         assert!(

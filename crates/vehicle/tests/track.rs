@@ -62,38 +62,56 @@ fn tangent_direction(a: (f64, f64), ra: f64, b: (f64, f64), rb: f64) -> (f64, f6
 
 /// At rest on level ground the belt holds the tension the tensioner's preload gives through the
 /// idler's wrap: T = F/g with g = (t_top − t_rear)·(−axis)… worked out here from the M113's
-/// drawing, trigonometrically.
+/// drawing, trigonometrically; each track its own where the right one rests at another preload.
 #[test]
 fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
-    let v = m113_without_engine();
-    let ground = terrain::Profile::flat(v.track.gauge, 50.0);
-    let h = 0.5 * v.track.shoe_thickness;
-    let last = v.stations.last().unwrap();
-    let idler = (v.rear_wheel.x, v.rear_wheel.z);
-    let sprocket = (v.front_wheel.x, v.front_wheel.z);
-    // the pins round the idler at its running surface plus half a shoe, round the sprocket on its
-    // pitch circle (the preset's radius for it)
-    let top_run = tangent_direction(idler, v.rear_wheel.radius + h, sprocket, v.front_wheel.radius);
-    let axis = v.tensioner.axis;
-    // left and right: the right track's stations sit `right_side_x_offset` further forward
-    let expected = [0.0, v.right_side_x_offset].map(|dx| {
-        let wheel = (
-            last.pivot_x + dx - last.arm_length * last.static_arm_angle.cos(),
-            last.pivot_z - last.arm_length * last.static_arm_angle.sin(),
-        );
-        let rear_span = tangent_direction(wheel, last.wheel_radius + h, idler, v.rear_wheel.radius + h);
-        let ratio = -((top_run.0 - rear_span.0) * axis[0] + (top_run.1 - rear_span.1) * axis[1]);
-        assert!(ratio > 1.5 && ratio < 2.0, "wrap ratio {ratio}");
-        v.tensioner.preload / ratio
-    });
-    // the belt alone: the sprocket's polygon moves its span, and joint dips its wheels, a little
-    let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
-    let mut sim = Simulation::with_settings(v, ground, Manoeuvre::constant(0.0), Vec::new(), smooth).unwrap();
-    for _ in 0..2000 {
-        sim.step().unwrap();
-    }
-    for (tension, expected) in sim.track_tension().into_iter().zip(expected) {
-        assert!((tension - expected).abs() < 1e-6 * expected, "tension {tension} N, expected {expected} N");
+    for right_preload in [None, Some(1.36e5)] {
+        let mut v = m113_without_engine();
+        v.tensioner.right_preload = right_preload;
+        let preloads = [v.tensioner.preload, right_preload.unwrap_or(v.tensioner.preload)];
+        let ground = terrain::Profile::flat(v.track.gauge, 50.0);
+        let h = 0.5 * v.track.shoe_thickness;
+        let last = v.stations.last().unwrap();
+        let idler = (v.rear_wheel.x, v.rear_wheel.z);
+        let sprocket = (v.front_wheel.x, v.front_wheel.z);
+        // the pins round the idler at its running surface plus half a shoe, round the sprocket on
+        // its pitch circle (the preset's radius for it)
+        let top_run = tangent_direction(idler, v.rear_wheel.radius + h, sprocket, v.front_wheel.radius);
+        let axis = v.tensioner.axis;
+        // left and right: the right track's stations sit `right_side_x_offset` further forward
+        let expected: Vec<f64> = [0.0, v.right_side_x_offset]
+            .iter()
+            .zip(preloads)
+            .map(|(dx, preload)| {
+                let wheel = (
+                    last.pivot_x + dx - last.arm_length * last.static_arm_angle.cos(),
+                    last.pivot_z - last.arm_length * last.static_arm_angle.sin(),
+                );
+                let rear_span =
+                    tangent_direction(wheel, last.wheel_radius + h, idler, v.rear_wheel.radius + h);
+                let ratio = -((top_run.0 - rear_span.0) * axis[0] + (top_run.1 - rear_span.1) * axis[1]);
+                assert!(ratio > 1.5 && ratio < 2.0, "wrap ratio {ratio}");
+                preload / ratio
+            })
+            .collect();
+        // the belt alone: the sprocket's polygon moves its span, and joint dips its wheels, a little
+        let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
+        let mut sim =
+            Simulation::with_settings(v, ground, Manoeuvre::constant(0.0), Vec::new(), smooth).unwrap();
+        for _ in 0..2000 {
+            sim.step().unwrap();
+        }
+        // the expected tensions take the arms at their design angles; at rest the arms stand a
+        // little off them, and with the right track slacker than the left the hull rolls to it
+        // (2 mrad at 136 kN, its rear road wheel 4 mm lower than at 183 kN), which turns the
+        // rear span, and with it the wrap ratio, by about 1e-6
+        let tolerance = if right_preload.is_none() { 1e-6 } else { 1e-5 };
+        for (tension, expected) in sim.track_tension().into_iter().zip(expected) {
+            assert!(
+                (tension - expected).abs() < tolerance * expected,
+                "right preload {right_preload:?}: tension {tension} N, expected {expected} N"
+            );
+        }
     }
 }
 
@@ -348,28 +366,25 @@ fn modes_list_the_top_runs_string_modes() {
     let modes = modes::analyse(&v, 0.0).unwrap();
     let strings: Vec<&modes::Mode> = modes.iter().filter(|m| m.motion == modes::Motion::TopRun).collect();
     assert_eq!(strings.len(), 2 * params.modes as usize, "string modes listed");
-    // sorted by frequency, each pair is the two sides' n-th mode
-    for (k, pair) in strings.chunks(2).enumerate() {
-        let n = (k + 1) as f64;
-        let mut string = tension.map(|t| n / (2.0 * length) * (t / rho).sqrt());
-        string.sort_by(f64::total_cmp);
-        for (mode, expected) in pair.iter().zip(string) {
-            let (f, zeta) = (mode.natural_frequency_hz, mode.damping_ratio);
-            if k == 0 {
-                assert!(
-                    f > expected && f < 1.1 * expected,
-                    "first mode {f} Hz against the string's {expected} Hz"
-                );
-            } else {
-                assert!(
-                    (f - expected).abs() < 0.015 * expected,
-                    "mode {n}: {f} Hz against the string's {expected} Hz"
-                );
-                assert!(
-                    (zeta - params.damping_ratio).abs() < 0.05 * params.damping_ratio,
-                    "mode {n}: ζ {zeta}"
-                );
-            }
+    // both sides' n-th string modes (the right run may rest at another tension), sorted by
+    // frequency as `modes` lists them
+    let mut strings_expected: Vec<(f64, usize)> = (1..=params.modes as usize)
+        .flat_map(|n| tension.map(|t| (n as f64 / (2.0 * length) * (t / rho).sqrt(), n)))
+        .collect();
+    strings_expected.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (mode, (expected, n)) in strings.iter().zip(strings_expected) {
+        let (f, zeta) = (mode.natural_frequency_hz, mode.damping_ratio);
+        if n == 1 {
+            assert!(
+                f > expected && f < 1.1 * expected,
+                "first mode {f} Hz against the string's {expected} Hz"
+            );
+        } else {
+            assert!(
+                (f - expected).abs() < 0.015 * expected,
+                "mode {n}: {f} Hz against the string's {expected} Hz"
+            );
+            assert!((zeta - params.damping_ratio).abs() < 0.05 * params.damping_ratio, "mode {n}: ζ {zeta}");
         }
     }
 }

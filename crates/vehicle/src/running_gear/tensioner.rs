@@ -25,6 +25,10 @@ pub struct TensionerParams {
     /// N, the spring's force with the vehicle at rest on level ground (the track tension there is
     /// this over the wrap's geometric ratio).
     pub preload: f64,
+    /// N, the right track's spring force at rest where it is not the left's `preload`: two tracks
+    /// set up differently (Chrono's M113 has a shoe more in its right track, which rests at a
+    /// lower tension). `None`: both tracks at `preload`.
+    pub right_preload: Option<f64>,
     /// Direction (hull frame x, z; normalised when used) in which the tensioner pushes the idler
     /// to tighten the track.
     pub axis: [f64; 2],
@@ -35,11 +39,22 @@ impl TensionerParams {
         positive("tensioner.stiffness", self.stiffness)?;
         non_negative("tensioner.damping", self.damping)?;
         non_negative("tensioner.preload", self.preload)?;
+        if let Some(right) = self.right_preload {
+            non_negative("tensioner.right_preload", right)?;
+        }
         crate::error::finite("tensioner.axis", &self.axis)?;
         if self.axis[0].hypot(self.axis[1]) < 1e-9 {
             return Err(VehicleError::param("tensioner.axis", "must not be zero"));
         }
         Ok(())
+    }
+
+    /// N, the spring's force at rest on the left track or the right.
+    pub fn preload_on(&self, left: bool) -> f64 {
+        match self.right_preload {
+            Some(right) if !left => right,
+            _ => self.preload,
+        }
     }
 
     /// The unit axis.

@@ -246,7 +246,7 @@ fn belt_side(
     let mut belt = BeltSide::new(
         &geometry,
         idler_at_rear,
-        (t.preload, t.stiffness, t.damping, t.unit_axis()),
+        (t.preload_on(side[0].left), t.stiffness, t.damping, t.unit_axis()),
         track.longitudinal_stiffness,
     );
     if shoes {

@@ -248,10 +248,11 @@ mod tests {
     use crate::simulation::Simulation;
 
     /// Over a 0.2 m half-round under both tracks at 8 km/h the `m113`'s top runs swing down in
-    /// their first mode (5.6 cm below their rest sag, at up to 0.76 m/s) onto the road wheels
-    /// rising under them, and rest on them: the pads stop them within a centimetre (the first
-    /// mode's 231 kg at 0.76 m/s on a 1.5 MN/m pad stops in v·√(m/k) ≈ 9 mm), where a run
-    /// passing through the wheels would go on by centimetres. At rest the runs hang clear of them.
+    /// their first mode (6 and 9 cm below their rest sag, the right run slacker) onto the road
+    /// wheels rising under them, and rest on them: the pads stop them within what the first
+    /// mode's kinetic energy at its fastest can press one pad, ½·m₁q̇₁² = ½·kδ² (m₁ = ρL/2, its
+    /// modal mass: 231 kg at up to 2.1 m/s on the pads' 1.5 MN/m, 26 mm), where a run passing
+    /// through the wheels would go on by its whole swing. At rest the runs hang clear of them.
     #[test]
     fn the_top_run_rests_on_the_road_wheels_it_meets() {
         let mut v = crate::presets::m113();
@@ -264,6 +265,7 @@ mod tests {
         let mut sim = Simulation::new(v, ground, Manoeuvre::constant(8.0 / 3.6), Vec::new(), 1e-3).unwrap();
         let depth = |energy: f64| (2.0 * energy / pad.pad_stiffness).sqrt();
         let (mut deepest, mut at_rest, mut steps_resting): (f64, f64, usize) = (0.0, 0.0, 0);
+        let mut stopping_depth: f64 = 0.0;
         for _ in 0..20_000 {
             sim.step().unwrap();
             let (model, st, arms) = (&sim.model, &sim.state, &sim.arms);
@@ -271,6 +273,9 @@ mod tests {
             let mut resting = false;
             for (k, run) in model.top_runs.iter().enumerate() {
                 let Some(run) = run else { continue };
+                let modal_mass = 0.5 * run.mass_per_length * run.length;
+                let speed = st.top_qd[k][0].abs();
+                stopping_depth = stopping_depth.max(speed * (modal_mass / pad.pad_stiffness).sqrt());
                 for wheel in &run.wheels[..run.wheel_count] {
                     let arm = (arms.cos[wheel.index], arms.sin[wheel.index]);
                     let pressed = depth(run.wheel_energy(&st.top_q[k], &ends[k], wheel, arm, &pad));
@@ -282,7 +287,10 @@ mod tests {
             steps_resting += resting as usize;
         }
         assert!(steps_resting > 20, "the runs met the wheels in {steps_resting} steps only");
-        assert!(deepest < 0.01, "a wheel pressed {deepest} m into the run");
+        assert!(
+            deepest < stopping_depth,
+            "a wheel pressed {deepest} m into the run, past {stopping_depth} m"
+        );
         assert_eq!(at_rest, 0.0, "the wheels reach the run hanging at rest");
     }
 }

@@ -5,8 +5,8 @@
 //! The keys are the fields of [`VehicleParams`] and its parts, read off their serde impls (see
 //! [`schema`]), so a field added to the structure is a key of the file with no change here.
 //! Every key is required; the only ones that may be left out are the `Option`s of the structure
-//! (`gun`, `engine`, `top_run`, a station's `damper` and `preload`): leaving the table (or key) out means
-//! "none". There are no defaults.
+//! (`gun`, `engine`, `top_run`, a station's `damper` and `preload`, the tensioner's
+//! `right_preload`): leaving the table (or key) out means "none". There are no defaults.
 //!
 //! Every error is one line naming the file, the line and the key, checked in this order:
 //! TOML syntax; unknown keys, then missing keys (the first in the file); wrong types (serde);
@@ -59,8 +59,8 @@ pub fn to_toml(params: &VehicleParams) -> String {
         .collect();
     let mut out = String::from(
         "# trackride vehicle file (docs/vehicle-presets.md). Every key is required; the optional\n\
-         # parts (gun, engine, a free top run, a station's damper and preload) are left out when\n\
-         # there are none.\n\
+         # parts (gun, engine, a free top run, a station's damper and preload, the right track's\n\
+         # own tensioner preload) are left out when there are none.\n\
          # SI units; hull frame: x forward, y left, z up.\n",
     );
     for (i, line) in body.lines().enumerate() {
@@ -178,6 +178,7 @@ fn unit(path: &str) -> Option<&'static str> {
         ("tensioner", "stiffness") => "N/m",
         ("tensioner", "damping") => "N·s/m",
         ("tensioner", "preload") => "N, at rest on level ground",
+        ("tensioner", "right_preload") => "N, the right track's at rest",
         ("tensioner", "axis") => "hull x, z: the way it pushes the idler",
         ("sprocket", "end") => "front or rear",
         ("sprocket", "teeth") => "one per shoe pitch",

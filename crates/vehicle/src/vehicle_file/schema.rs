@@ -236,6 +236,16 @@ mod tests {
         assert!(s.tables.contains_key("stations[].damper"));
         assert!(s.tables.contains_key("gun") && s.tables.contains_key("engine"));
         let optional: Vec<&str> = s.optional.iter().map(String::as_str).collect();
-        assert_eq!(optional, ["engine", "gun", "stations[].damper", "stations[].preload", "top_run"]);
+        assert_eq!(
+            optional,
+            [
+                "engine",
+                "gun",
+                "stations[].damper",
+                "stations[].preload",
+                "tensioner.right_preload",
+                "top_run"
+            ]
+        );
     }
 }

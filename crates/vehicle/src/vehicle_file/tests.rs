@@ -51,9 +51,11 @@ fn replace_line(text: &str, line: usize, with: &str) -> String {
     out.join("\n") + "\n"
 }
 
-/// A vehicle with every optional part present: gun, engine, dampers and preloads.
+/// A vehicle with every optional part present: gun, engine, dampers, preloads and the right
+/// track's own tensioner preload.
 fn everything() -> VehicleParams {
     let mut v = presets::mbt();
+    v.tensioner.right_preload = Some(5.5e4);
     for (i, s) in v.stations.iter_mut().enumerate() {
         s.preload = Some(1.0e4 + i as f64);
         if s.damper.is_none() {
@@ -73,6 +75,7 @@ fn a_file_with_every_parameter_loads_and_round_trips() {
     let v = everything();
     let text = to_toml(&v);
     assert!(text.contains("preload = ") && text.contains("[gun]") && text.contains("[engine]"), "{text}");
+    assert!(text.contains("right_preload = 55000.0  # N, the right track's at rest"), "{text}");
     let back = from_toml("v.toml", &text).unwrap();
     assert_same_bits(&back, &v);
     assert_eq!(back, v);

@@ -52,7 +52,13 @@ pub fn symmetric(torsion_stiffness: f64, damper: Option<DamperParams>) -> Vehicl
         rear_wheel: HullWheelParams { x: -2.5, z: 0.0, radius: 0.3, mass: 0.0 },
         sprocket: SprocketParams { end: TrackEnd::Front, teeth: 10 },
         // a tensioner that holds no tension: the belt adds nothing
-        tensioner: TensionerParams { stiffness: 1e-6, damping: 0.0, preload: 0.0, axis: [-1.0, 0.0] },
+        tensioner: TensionerParams {
+            stiffness: 1e-6,
+            damping: 0.0,
+            preload: 0.0,
+            right_preload: None,
+            axis: [-1.0, 0.0],
+        },
         gun: None,
         top_run: None,
         engine: None,

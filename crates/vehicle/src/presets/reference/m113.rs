@@ -85,9 +85,16 @@ pub fn m113() -> VehicleParams {
         rear_wheel: HullWheelParams { x: -3.95, z: -0.12, radius: 0.255, mass: IDLER_MASS },
         sprocket: SprocketParams { end: TrackEnd::Front, teeth: 10 },
         // Chrono's tensioner force at rest on level ground: its law 2e4 − 1e6·(l − 0.75) N, fitted
-        // at l = 0.5 m, less what the 63-shoe loop lets the idler back (measured in Chrono,
+        // at l = 0.5 m, less what the loop lets the idler back, the left track's 63 shoes to
+        // 183.1 kN and the right track's 64 to 136.2 kN (measured in Chrono,
         // docs/scripts/chrono_m113/diagnostics)
-        tensioner: TensionerParams { stiffness: 1e6, damping: 1.4e4, preload: 1.83e5, axis: [-1.0, 0.0] },
+        tensioner: TensionerParams {
+            stiffness: 1e6,
+            damping: 1.4e4,
+            preload: 1.83e5,
+            right_preload: Some(1.36e5),
+            axis: [-1.0, 0.0],
+        },
         // Chrono's M113 has no support rollers: its top run hangs free. Nine string modes reach
         // past 30 Hz (3.5 Hz apart); the damping ratio is the bound Chrono's spectra give
         // (half-power widths of its top-run peaks within the 0.24 Hz resolution: ζ ≤ 0.02)

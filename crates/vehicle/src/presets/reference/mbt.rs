@@ -98,7 +98,13 @@ pub fn mbt() -> VehicleParams {
             mass: SPROCKET_MASS,
         },
         sprocket: SprocketParams { end: TrackEnd::Rear, teeth: 12 },
-        tensioner: TensionerParams { stiffness: 2e6, damping: 3e4, preload: 6e4, axis: [1.0, 0.0] },
+        tensioner: TensionerParams {
+            stiffness: 2e6,
+            damping: 3e4,
+            preload: 6e4,
+            right_preload: None,
+            axis: [1.0, 0.0],
+        },
         // its top run rests on support rollers
         top_run: None,
         gun: Some(GunParams {
