@@ -84,6 +84,67 @@ fn presets_start_level_at_rest_and_the_seat_reads_gravity() {
     }
 }
 
+/// A wheel's path distance is where its centre stands along its track line: at rest on level
+/// ground every wheel's centre, placed by its path distance and height and brought into hull axes
+/// by the hull's pose, lies an arm's length from its pivot on the drawing, all about one mass
+/// centre near the hull's (the model's is the hull's with the wheels and the track added).
+#[test]
+fn a_wheels_path_distance_is_its_centres_place_along_the_track() {
+    for name in presets::NAMES {
+        let v = presets::by_name(name).unwrap();
+        let (stations, offset, com) = (v.stations.clone(), v.right_side_x_offset, v.hull.com);
+        let half_gauge = 0.5 * v.track.gauge;
+        let ground = flat(&v);
+        let sim = Simulation::new(v, ground, Manoeuvre::constant(0.0), Vec::new(), 1e-3).unwrap();
+        let sample = sim.sample();
+        assert_eq!(sample.yaw, 0.0);
+        let (cp, sp, cr, sr) = (sample.pitch.cos(), sample.pitch.sin(), sample.roll.cos(), sample.roll.sin());
+        let per_side = stations.len();
+        // pivot (x, z) on the drawing, arm length, and the centre's offset from the mass centre in
+        // hull axes (x, z): world x = cp·x + sp·sr·y + sp·cr·z and world z = −sp·x + cp·sr·y +
+        // cp·cr·z (Z-Y-X), with the hull-axis y taken about the hull's mass centre, which is off
+        // the model's by far less than the 0.1 mm held below over the roll's few milliradians
+        let wheels: Vec<_> = sim
+            .wheels()
+            .enumerate()
+            .map(|(i, w)| {
+                let st = &stations[i % per_side];
+                let (shift, y) = if i < per_side { (0.0, half_gauge) } else { (offset, -half_gauge) };
+                let (a, b, y) = (w.path_distance - sample.s, w.height - sample.hull_z, y - com[1]);
+                let x = cp * a - sp * b;
+                let z = (sp * a + cp * b - sr * y) / cr;
+                ([st.pivot_x + shift - x, st.pivot_z - z], st.arm_length)
+            })
+            .collect();
+        // the mass centre on the circles about the first and the last wheel of the left side
+        let ([x0, z0], r0) = wheels[0];
+        let ([x1, z1], r1) = wheels[per_side - 1];
+        let d = ((x1 - x0).powi(2) + (z1 - z0).powi(2)).sqrt();
+        let along = (r0 * r0 - r1 * r1 + d * d) / (2.0 * d);
+        let across = (r0 * r0 - along * along).sqrt();
+        let (ux, uz) = ((x1 - x0) / d, (z1 - z0) / d);
+        let centre = [-1.0, 1.0]
+            .map(|side| [x0 + along * ux - side * across * uz, z0 + along * uz + side * across * ux])
+            .into_iter()
+            .min_by(|p, q| {
+                let far = |c: &[f64; 2]| (c[0] - com[0]).hypot(c[1] - com[2]);
+                far(p).total_cmp(&far(q))
+            })
+            .unwrap();
+        assert!(
+            (centre[0] - com[0]).hypot(centre[1] - com[2]) < 0.1,
+            "{name}: the wheels put the mass centre at {centre:?}, the hull's is at {com:?}"
+        );
+        for (i, ([x, z], arm)) in wheels.iter().enumerate() {
+            let reach = (x - centre[0]).hypot(z - centre[1]);
+            assert!(
+                (reach - arm).abs() < 1e-4,
+                "{name}: wheel {i} is {reach} m from its pivot, its arm is {arm} m"
+            );
+        }
+    }
+}
+
 /// Heave of the symmetric hull on linear springs and dampers, kicked by a vertical impulse at the
 /// centre of mass, follows the closed-form damped oscillator (ERRATA's unified law) with the pads
 /// in series with the wheel rates.

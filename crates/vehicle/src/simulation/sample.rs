@@ -60,6 +60,9 @@ pub struct WheelSample {
     pub in_contact: bool,
     /// m, the wheel centre's height, world frame.
     pub height: f64,
+    /// m, the wheel centre's place along its track line (the path distance its ground is read
+    /// at).
+    pub path_distance: f64,
 }
 
 impl Sample {
@@ -120,6 +123,7 @@ impl WheelSample {
                     ground_force,
                     in_contact: ground_force > 0.0,
                     height: st.wheel_z[i],
+                    path_distance: rates.wheel_pass.s_wheel[i],
                 }
             },
         )
