@@ -56,6 +56,7 @@ fn simulation_on(
     let sc = &loaded.scenario;
     let settings = StepSettings {
         shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
+        ground_run_contact: sc.vehicle.ground_run_contact.unwrap_or(true),
         ..StepSettings::new(sc.dt)
     };
     let mut drive = manoeuvre(sc);

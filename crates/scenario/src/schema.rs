@@ -99,6 +99,10 @@ pub struct VehicleSpec {
     /// idler's polygon effect); default on, `false` leaves a smooth belt.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shoe_excitation: Option<bool>,
+    /// The ground run's spans bent over the ground that stands above them between road wheels;
+    /// default on, `false` leaves them straight strings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_run_contact: Option<bool>,
 }
 
 impl VehicleSpec {

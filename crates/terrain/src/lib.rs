@@ -38,6 +38,7 @@ pub mod import;
 pub mod iso8608;
 pub mod profile;
 pub mod roughness;
+pub mod span_peaks;
 
 pub use envelope::RollingEnvelope;
 pub use error::TerrainError;
@@ -45,3 +46,4 @@ pub use features::{Base, Feature, OnTracks, PlacedFeature, Placement, ProfileBui
 pub use iso8608::{IsoClass, RandomProfile, Roughness, TrackCorrelation};
 pub use profile::{CellGrid, Profile, Track, TrackProfile, MAX_LENGTH, MAX_SAMPLES};
 pub use roughness::{NrmmBand, RmsDefinition};
+pub use span_peaks::SpanPeaks;

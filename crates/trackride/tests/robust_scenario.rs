@@ -45,7 +45,7 @@ const TINY: &[(&str, &str)] = &[
     (
         "tiny-rough.toml",
         "duration = 0.2\ndt = 0.001\noutput_rate = 100\nseed = 3\n\
-         [vehicle]\npreset = \"m113\"\ndamper_scale = 0.8\nseat = [1.0, 0.5, 1.2]\nshoe_excitation = false\n\
+         [vehicle]\npreset = \"m113\"\ndamper_scale = 0.8\nseat = [1.0, 0.5, 1.2]\nshoe_excitation = false\nground_run_contact = false\n\
          [terrain]\ntype = \"iso8608\"\nclass = \"C\"\nlength = 60\nspacing = 0.05\n\
          [[terrain.obstacles]]\ntype = \"half_round\"\nat = 2.0\nradius = 0.2\ntrack = \"left\"\n\
          [[terrain.obstacles]]\ntype = \"sine\"\nat = 10\namplitude = 0.05\nwavelength = 2\ncount = 3\n\

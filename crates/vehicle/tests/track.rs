@@ -135,15 +135,24 @@ fn beyond_first_order(errors: &[Vec<f64>], steps: &[f64]) -> Vec<f64> {
 }
 
 /// The energy's error (J) from its start every 10 ms of `seconds` at `speed` (m/s) over `ground`
-/// at the step `dt`, `watch` shown the simulation at the start and after every step.
+/// at the step `dt`, `watch` shown the simulation at the start and after every step. Without the
+/// ground run's bend over the ground between the wheels, whose forces are not yet the gradient of
+/// the energy it stores (`running_gear/ground_run.rs`).
 fn energy_errors(
     v: &VehicleParams,
     ground: &terrain::Profile,
     (speed, seconds, dt): (f64, f64, f64),
     mut watch: impl FnMut(&Simulation),
 ) -> Vec<f64> {
-    let mut sim =
-        Simulation::new(v.clone(), ground.clone(), Manoeuvre::constant(speed), Vec::new(), dt).unwrap();
+    let settings = StepSettings { ground_run_contact: false, ..StepSettings::new(dt) };
+    let mut sim = Simulation::with_settings(
+        v.clone(),
+        ground.clone(),
+        Manoeuvre::constant(speed),
+        Vec::new(),
+        settings,
+    )
+    .unwrap();
     let e0 = sim.energy();
     let mut errors = Vec::new();
     let per_sample = (0.01 / dt).round() as usize;
@@ -292,6 +301,9 @@ fn step_at(v: &VehicleParams, at: f64) -> terrain::Profile {
 /// vehicle placed over the step where it stopped (what `Simulation::new` solves before any step is
 /// taken), not by stepping. Stopped and settled, the dampers, the inertia and the drive force drop
 /// out, so the two agree to 0.2 % of the pitch change and 0.5 mm in height (it comes out 1e-9 of it).
+/// Without the ground run's bend over the step's edge between the wheels, whose push along the
+/// path (1.1 kN here, towards the foot of the step) the drive force would hold, and which the
+/// equilibrium leaves out.
 #[test]
 fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     let v = m113_without_engine();
@@ -302,7 +314,8 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     };
     // the edge midway between the second and third wheels, from the COM
     let edge = 0.5 * (wheel_x(1) + wheel_x(2));
-    let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
+    let smooth =
+        StepSettings { shoe_excitation: false, ground_run_contact: false, ..StepSettings::new(1e-3) };
     let (start, speed) = (6.0, 0.5);
     let crawl = Manoeuvre {
         speed: SpeedProfile::Points(vec![(0.0, speed), (start / speed, speed), (start / speed + 1.0, 0.0)]),

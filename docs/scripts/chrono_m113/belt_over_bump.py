@@ -11,16 +11,18 @@ target/release/trackride. Prints, every 0.2 m of the centre of mass's distance d
 leading edge, both models' pitch and centre-of-mass height (change from their level run before the
 bump), then trackride's belt over the bump:
 
-trackride's ground-run spans are straight strings between the road wheels' pin lines
-(running_gear/track_belt.rs), so a bump between two wheels that stands above the span does not
-touch the belt. A taut belt cannot pass through it: it would leave the wheel ahead of the bump
-along the crossed common tangent of that wheel's pin circle (belt below) and the bump's pin circle
-(radius + half a shoe, belt above), and arrive at the wheel behind likewise. The script finds,
-on trackride's own recorded wheel centres and tensions, every span the bump's pin circle stands
-above, and the vertical force T·(t_ab − t_cb)_z the belt so bent would put on the two wheels
+trackride's ground run bends its spans between road wheels over the ground's pin line where that
+stands above the span (running_gear/ground_run.rs): over the peak farthest above the chord
+between the two wheels' shoes, a point of the pin line. Independently of that, the script takes
+the belt as a taut string wrapped over the bump's pin circle (radius + half a shoe): it would
+leave the wheel ahead of the bump along the crossed common tangent of that wheel's pin circle
+(belt below) and the bump's pin circle (belt above), and arrive at the wheel behind likewise. On
+trackride's own recorded wheel centres and tensions it finds every span the bump's pin circle
+stands above, and the vertical force T·(t_ab − t_cb)_z the belt so bent puts on the two wheels
 (t_ab the direction leaving the wheel ahead, t_cb the one arriving at the wheel behind; the
-straight span's own directions cancel). Quasi-static: the tension is the recorded one, the wheels
-stay where trackride put them, and the spans to the sprocket and idler are left out.
+straight span's own directions cancel), and prints it beside the lift trackride's ground run put
+on the same side's wheels (the `wN_lift` columns). Quasi-static: the tension is the recorded one,
+the wheels stay where trackride put them, and the spans to the sprocket and idler are left out.
 Python 3.11 (tomllib), numpy.
 """
 
@@ -101,7 +103,8 @@ def main():
     level_tr, level_ch = (d_tr > -4) & (d_tr < -3), (d_ch > -4) & (d_ch < -3)
     n_side = sum(1 for name in tr.dtype.names if name.endswith("_s")) // 2
 
-    print("d (m) | Chrono pitch (mrad), z (mm) | trackride pitch (mrad), z (mm) | belt over the bump, left / right (kN, spans)")
+    print("d (m) | Chrono pitch (mrad), z (mm) | trackride pitch (mrad), z (mm) | belt's lift, left / right (kN): "
+          "wrapped over the bump's circle (spans) / trackride's ground run")
     for d in np.arange(-1.8, 4.01, 0.2):
         i, j = np.argmin(abs(d_ch - d)), np.argmin(abs(d_tr - d))
         row = [f"{d:+5.1f}"]
@@ -113,7 +116,8 @@ def main():
             wheels = range(side * n_side + 1, side * n_side + n_side + 1)
             centres = [np.array([tr[f"w{w}_s"][j], tr[f"w{w}_z"][j]]) for w in wheels]
             lift, spans = belt_lift(centres, pin_radius, bump_centre, bump_pin_radius, tension)
-            lifts.append(f"{lift / 1e3:6.1f} ({','.join(spans) or '-'})")
+            model = sum(tr[f"w{w}_lift"][j] for w in wheels)
+            lifts.append(f"{lift / 1e3:6.1f} ({','.join(spans) or '-'}) / {model / 1e3:6.1f}")
         row.append(" / ".join(lifts))
         print(" | ".join(row))
 

@@ -403,6 +403,7 @@ fn vehicle_spec(args: &Args) -> Result<VehicleSpec> {
         seat: None,
         damper_scale: None,
         shoe_excitation: None,
+        ground_run_contact: None,
     };
     if let Some(path) = &args.vehicle_file {
         // absolute, so that the runs' scenarios find it wherever they are based

@@ -146,8 +146,8 @@ impl BeltLanes {
 
     /// The belts' tension at the arm angles `arms` (wheel centres and arm rates from the arm pass
     /// `arm`), the track moved `s` (m) round at `v` (m/s), each loop lengthened by `extra` (m, and
-    /// its rate in m/s: the free top run's shape); subtracts each arm's belt torque, as a vertical
-    /// force on the wheel, from the arm pass's `on_wheel`.
+    /// its rate in m/s: the free top run's shape and the ground run's bends); subtracts each arm's
+    /// belt torque, as a vertical force on the wheel, from the arm pass's `on_wheel`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn load<V: Lanes>(

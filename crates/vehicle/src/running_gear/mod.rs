@@ -1,9 +1,10 @@
 //! Running gear: road-wheel stations (trailing arm, torsion bar, damper, stops), the track (its
 //! contact with the ground on the rolling envelope, the tensioned belt, the shoes' pitch
-//! excitation, the free top run's string modes and its rest on the road wheels), the idler on its
+//! excitation, the ground run bent over what stands between the wheels, the free top run's string modes and its rest on the road wheels), the idler on its
 //! tensioner and the drive sprocket.
 
 pub(crate) mod belt_lanes;
+pub(crate) mod ground_run;
 pub mod idler;
 pub mod road_wheel_station;
 pub(crate) mod road_wheels;

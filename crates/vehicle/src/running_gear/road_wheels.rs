@@ -458,6 +458,7 @@ impl RoadWheels {
         arm: &ArmPass,
         ground_z: &mut [f64; MAX_WHEELS],
         ground_slope: &mut [f64; MAX_WHEELS],
+        ground_dip: &mut [[f64; MAX_WHEELS]; 2],
     ) {
         for g in 0..self.groups() {
             let at = g * LANES;
@@ -474,6 +475,8 @@ impl RoadWheels {
             );
             let (dip, dip_slope) = self.joint_dip(token, at, ld(&arm.s_wheel));
             (height - ld(&self.wheel_radius) - dip).store(ground_z, at);
+            dip.store(&mut ground_dip[0], at);
+            dip_slope.store(&mut ground_dip[1], at);
             (slope - dip_slope).store(ground_slope, at);
         }
     }
@@ -501,7 +504,9 @@ impl RoadWheels {
     }
 
     /// Pad forces on the ground `(z_ground, slope)` under each wheel, the wheels' vertical
-    /// accelerations, and the lane sums of suspension and contact forces.
+    /// accelerations (each held by the larger of its pad's push and the belt's `lift` on its shoe
+    /// from the ground between the wheels, N; the ground beneath it carrying the difference), and
+    /// the lane sums of suspension and contact forces.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn contact_pass<V: Lanes>(
@@ -515,6 +520,7 @@ impl RoadWheels {
         ground_slope: &[f64; MAX_WHEELS],
         arms: &Arms,
         arm: &ArmPass,
+        lift: &[f64; MAX_WHEELS],
         wheel_az: &mut [f64; MAX_WHEELS],
         ground_force: &mut [f64; MAX_WHEELS],
     ) -> LaneSums<V> {
@@ -544,7 +550,13 @@ impl RoadWheels {
             sums.hull_moment_y += x * on_wheel;
             // gravity only where there is a wheel, so a padding lane stays at rest
             let gravity = presence * GRAVITY;
-            ((fc + on_wheel) * ld(&self.inv_unsprung_mass) - gravity).store(wheel_az, at);
+            // the wheel stands on its shoe, which the ground holds up until the belt's lift on it
+            // exceeds the pad's push and takes it off the ground (the shoe has no mass): the wheel
+            // is held by the larger, and the ground beneath it carries what the belt does not
+            let lift = ld(lift);
+            let support = fc.max(lift);
+            let fc = (fc - lift).max(zero);
+            ((support + on_wheel) * ld(&self.inv_unsprung_mass) - gravity).store(wheel_az, at);
             fc.store(ground_force, at);
             // at the contact point relative to the COM; a wheel in the air adds exact zeros
             let centre_z = wz - hull.z;
@@ -659,6 +671,7 @@ mod tests {
             &ground_slope,
             &Arms { theta: [0.0; MAX_WHEELS], cos: [1.0; MAX_WHEELS], sin: [0.0; MAX_WHEELS] },
             &arm,
+            &[0.0; MAX_WHEELS],
             &mut wheel_az,
             &mut ground_force,
         );

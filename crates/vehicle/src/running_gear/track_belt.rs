@@ -28,10 +28,10 @@
 //! dampers off the model conserves the energy including V (test
 //! `energy_is_conserved_with_dampers_off`).
 //!
-//! Left out: the belt's own sag and its contact with the ground between the wheels (the spans are
-//! straight strings: a bump between two wheels that stands above the span is not felt by the
-//! belt), lift-off of the belt from the ground, and the idler's own motion (its tensioner is
-//! quasi-static, see `tensioner.rs`). A free top run rests on the road wheels it meets
+//! The spans between road wheels bent over the ground that stands above them add their length to
+//! the loop from `ground_run.rs` (the `extra` of [`super::belt_lanes::BeltLanes::load`]). Left
+//! out: the belt's own sag, the ground under the spans to the sprocket and idler, and the idler's
+//! own motion (its tensioner is quasi-static, see `tensioner.rs`). A free top run rests on the road wheels it meets
 //! (`top_run_wheels.rs`); one carried by support rollers moves with the hull.
 
 use super::shoes::PolygonEffect;

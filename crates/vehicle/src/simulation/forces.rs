@@ -14,6 +14,7 @@ use super::top_runs::HullFrame;
 use crate::drivetrain::Drivetrain;
 use crate::hull::{heading_and_pitch_tangent, rotation};
 use crate::params::GRAVITY;
+use crate::running_gear::ground_run::Wheels;
 use crate::running_gear::road_wheels::{Arms, HullPose};
 use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
 use crate::running_gear::track_contact::ContactSums;
@@ -69,17 +70,44 @@ impl Model {
         out.arms_within_swing_limit = checks.within_swing_limit;
         if checks.on_grids {
             // every wheel on its envelope's cells, its cell found in the lanes
-            rw.envelope_pass::<V>(token, &self.envelopes, pass, &mut out.ground_z, &mut out.ground_slope);
+            rw.envelope_pass::<V>(
+                token,
+                &self.envelopes,
+                pass,
+                &mut out.ground_z,
+                &mut out.ground_slope,
+                &mut out.ground_dip,
+            );
         } else {
-            let grounds = out.ground_z.iter_mut().zip(out.ground_slope.iter_mut());
-            for (i, (&s, (z, slope))) in pass.s_wheel.iter().zip(grounds).take(self.n()).enumerate() {
-                (*z, *slope) = self.wheel_ground(i, s);
+            for (i, &s) in pass.s_wheel.iter().take(self.n()).enumerate() {
+                (out.ground_z[i], out.ground_slope[i]) = self.wheel_ground(i, s);
+                (out.ground_dip[0][i], out.ground_dip[1][i]) = self.road_wheels.joint_dip_of(i, s);
+            }
+        }
+        let mut extra = *top_run_stretch;
+        if let Some(run) = &self.ground_run {
+            let wheels = Wheels {
+                s: &pass.s_wheel,
+                z: &st.wheel_z,
+                vz: &st.wheel_vz,
+                ground: (&out.ground_z, &out.ground_slope),
+                dip: &out.ground_dip,
+            };
+            run.pass::<V>(token, &wheels, hull.v_fwd, &mut out.ground_run);
+            for (e, bent) in extra.iter_mut().zip(out.ground_run.stretch) {
+                *e = (e.0 + bent.0, e.1 + bent.1);
             }
         }
         // after the envelope look-ups, which do not need it: their loads wait on memory while the
         // belt's square roots and divisions run
-        out.belt =
-            self.belts.load::<V>(token, arms, pass, &sags, hull.v_fwd, top_run_stretch, &mut out.belt_pass);
+        out.belt = self.belts.load::<V>(token, arms, pass, &sags, hull.v_fwd, &extra, &mut out.belt_pass);
+        if let Some(run) = &self.ground_run {
+            let along =
+                run.loads::<V>(token, [out.belt[0].tension, out.belt[1].tension], &mut out.ground_run);
+            for (belt, push) in out.belt.iter_mut().zip(along) {
+                belt.along_path += push;
+            }
+        }
         rw.contact_pass::<V>(
             token,
             hull,
@@ -90,6 +118,7 @@ impl Model {
             &out.ground_slope,
             arms,
             &out.wheel_pass,
+            &out.ground_run.lift,
             &mut out.wheel_az,
             &mut out.ground_force,
         )
@@ -167,6 +196,10 @@ impl Model {
         // check after the step, where clamp would panic on its bounds
         let side = (-pad.side_slip_damping * v_lat).max(-grip).min(grip);
         let mut ground = Vector3::new(0.0, 0.0, normal_sum);
+        if self.ground_run.is_some() {
+            // the ground's push up on the belt where it bends over it
+            ground.z += out.ground_run.lift[..self.n()].iter().sum::<f64>();
+        }
         if normal_sum > 0.0 {
             let (f, m) = contacts.tangential(traction, side, (ex, ey), pitch_tangent);
             force += f;

@@ -18,6 +18,7 @@ use crate::loads::{self, Pulse};
 use crate::manoeuvre::{Event, Manoeuvre};
 use crate::params::{VehicleParams, GRAVITY, MAX_STATIONS_PER_SIDE, MAX_WHEELS};
 use crate::running_gear::belt_lanes::BeltLanes;
+use crate::running_gear::ground_run::GroundRun;
 use crate::running_gear::idler::HullWheel;
 use crate::running_gear::road_wheels::{Arms, RoadWheels};
 use crate::running_gear::shoes::{chord_sag, pitches_round, PolygonEffect};
@@ -54,6 +55,9 @@ pub(crate) struct Model {
     pub(super) envelopes: Vec<terrain::RollingEnvelope>,
     /// The tracks as belts, left and right, on the road wheels' lanes.
     pub(super) belts: BeltLanes,
+    /// The ground run's spans between road wheels over the ground (none when switched off or when
+    /// no span is long enough to hold a shoe's length off both its wheels).
+    pub(super) ground_run: Option<GroundRun>,
     /// The free top runs' string modes, left and right (none where the vehicle has no `top_run`;
     /// boxed, so that a model without them stays as compact as it was).
     pub(super) top_runs: [Option<Box<TopRun>>; 2],
@@ -430,6 +434,23 @@ impl Model {
             hw(&vehicle.rear_wheel, outer[1], false),
         ];
         let envelopes: Vec<_> = envelopes.into_iter().map(|(_, e)| e).collect();
+        let ground_run = settings.ground_run_contact.then(|| {
+            // a track of no thickness has its pins on the ground itself, which a circle of a
+            // micrometre follows to well within anything felt
+            let half_shoe = (0.5 * track.shoe_thickness).max(1e-6);
+            let pin_lines =
+                [&terrain.left, &terrain.right].map(|line| terrain::RollingEnvelope::new(line, half_shoe));
+            let ends: Vec<_> = wheels
+                .iter()
+                .map(|w| {
+                    let st = &w.station;
+                    let x = w.pivot.x - st.arm_length * st.static_arm_angle.cos();
+                    (usize::from(!w.left), w.rolling_radius, x)
+                })
+                .collect();
+            GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], track.shoe_thickness, track.shoe_pitch)
+        });
+        let ground_run = ground_run.filter(GroundRun::any);
         // room for shots fired at run time, so firing does not allocate
         let mut pulses = Vec::with_capacity(events.len() + LIVE_PULSE_CAPACITY);
         for e in events {
@@ -481,6 +502,7 @@ impl Model {
             drivetrain: Drivetrain::new(manoeuvre),
             envelopes,
             belts: BeltLanes::new(belts),
+            ground_run,
             has_top_runs: top_runs.iter().any(Option::is_some),
             top_runs,
             gun: vehicle.gun,

@@ -54,7 +54,8 @@ pub struct WheelSample {
     /// N, vertical suspension force on the hull at the wheel (torsion bar, damper, stops),
     /// positive holding the hull up.
     pub force: f64,
-    /// N, vertical pad force from the ground on the wheel (0 in lift-off).
+    /// N, vertical force of the ground on the wheel through the pad and the shoe beneath it (0 in
+    /// lift-off; what the belt bent over the ground beside it does not carry, see `belt_lift`).
     pub ground_force: f64,
     /// Whether the wheel presses on the ground.
     pub in_contact: bool,
@@ -63,6 +64,9 @@ pub struct WheelSample {
     /// m, the wheel centre's place along its track line (the path distance its ground is read
     /// at).
     pub path_distance: f64,
+    /// N, the belt's lift on the wheel from the ground it is bent over between this wheel and a
+    /// neighbour (0 where neither span beside it is bent; see `running_gear/ground_run.rs`).
+    pub belt_lift: f64,
 }
 
 impl Sample {
@@ -124,6 +128,7 @@ impl WheelSample {
                     in_contact: ground_force > 0.0,
                     height: st.wheel_z[i],
                     path_distance: rates.wheel_pass.s_wheel[i],
+                    belt_lift: rates.ground_run.lift[i],
                 }
             },
         )

@@ -30,11 +30,19 @@ pub struct StepSettings {
     /// The track shoes' pitch excitation (road wheels over the shoe joints, the sprocket's and
     /// idler's polygon effect); off leaves a smooth belt.
     pub shoe_excitation: bool,
+    /// The ground run's spans between road wheels bent over the ground that stands above them
+    /// (`running_gear/ground_run.rs`); off leaves them straight strings.
+    pub ground_run_contact: bool,
 }
 
 impl StepSettings {
-    /// Steps of `dt` (s), semi-implicit Euler, shoe excitation on.
+    /// Steps of `dt` (s), semi-implicit Euler, shoe excitation and the ground run's contact on.
     pub fn new(dt: f64) -> Self {
-        StepSettings { dt, integrator: Integrator::default(), shoe_excitation: true }
+        StepSettings {
+            dt,
+            integrator: Integrator::default(),
+            shoe_excitation: true,
+            ground_run_contact: true,
+        }
     }
 }

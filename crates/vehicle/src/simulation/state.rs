@@ -6,6 +6,7 @@ use nalgebra::{Quaternion, SVector, Vector3};
 
 use crate::params::MAX_WHEELS;
 use crate::running_gear::belt_lanes::BeltPass;
+use crate::running_gear::ground_run::GroundRunPass;
 use crate::running_gear::road_wheels::ArmPass;
 use crate::running_gear::top_run::TOP_RUN_MAX_MODES;
 use crate::running_gear::track_belt::BeltLoad;
@@ -120,6 +121,11 @@ pub(crate) struct Rates {
     pub(super) wheel_pass: ArmPass,
     pub(super) ground_z: [f64; MAX_WHEELS],
     pub(super) ground_slope: [f64; MAX_WHEELS],
+    /// m and 1, the shoe-joint dip in each wheel's ground and its slope (in the wheel's running
+    /// surface, not under its shoe).
+    pub(super) ground_dip: [[f64; MAX_WHEELS]; 2],
+    /// The ground run's spans over the ground between the wheels, and their lift on the wheels.
+    pub(super) ground_run: GroundRunPass,
     /// The top runs' modal accelerations, left and right (last: a vehicle without free top runs
     /// never reads them).
     pub top_qdd: [[f64; TOP_RUN_MAX_MODES]; 2],
@@ -145,6 +151,8 @@ impl Default for Rates {
             wheel_pass: ArmPass::default(),
             ground_z: [0.0; MAX_WHEELS],
             ground_slope: [0.0; MAX_WHEELS],
+            ground_dip: [[0.0; MAX_WHEELS]; 2],
+            ground_run: GroundRunPass::default(),
         }
     }
 }

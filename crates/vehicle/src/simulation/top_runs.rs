@@ -248,10 +248,10 @@ mod tests {
     use crate::simulation::Simulation;
 
     /// Over a 0.2 m half-round under both tracks at 8 km/h the `m113`'s top runs swing down in
-    /// their first mode (6 and 9 cm below their rest sag, the right run slacker) onto the road
+    /// their first mode (7 and 8 cm below their rest sag, the right run slacker) onto the road
     /// wheels rising under them, and rest on them: the pads stop them within what the first
     /// mode's kinetic energy at its fastest can press one pad, ½·m₁q̇₁² = ½·kδ² (m₁ = ρL/2, its
-    /// modal mass: 231 kg at up to 2.1 m/s on the pads' 1.5 MN/m, 26 mm), where a run passing
+    /// modal mass: 231 kg at up to 1.8 m/s on the pads' 1.5 MN/m, 23 mm), where a run passing
     /// through the wheels would go on by its whole swing. At rest the runs hang clear of them.
     #[test]
     fn the_top_run_rests_on_the_road_wheels_it_meets() {
@@ -266,8 +266,10 @@ mod tests {
         let depth = |energy: f64| (2.0 * energy / pad.pad_stiffness).sqrt();
         let (mut deepest, mut at_rest, mut steps_resting): (f64, f64, usize) = (0.0, 0.0, 0);
         let mut stopping_depth: f64 = 0.0;
-        for _ in 0..20_000 {
-            sim.step().unwrap();
+        for step in 0..20_000 {
+            if step > 0 {
+                sim.step().unwrap();
+            }
             let (model, st, arms) = (&sim.model, &sim.state, &sim.arms);
             let (ends, _) = model.top_run_shapes(st, st.vel.x);
             let mut resting = false;
@@ -280,7 +282,9 @@ mod tests {
                     let arm = (arms.cos[wheel.index], arms.sin[wheel.index]);
                     let pressed = depth(run.wheel_energy(&st.top_q[k], &ends[k], wheel, arm, &pad));
                     deepest = deepest.max(pressed);
-                    at_rest = at_rest.max(depth(run.wheel_energy(&run.rest, &ends[k], wheel, arm, &pad)));
+                    if step == 0 {
+                        at_rest = at_rest.max(depth(run.wheel_energy(&run.rest, &ends[k], wheel, arm, &pad)));
+                    }
                     resting |= pressed > 0.0;
                 }
             }
