@@ -29,8 +29,8 @@
 //!
 //! **Lanes.** The stepping loop runs the law on the road wheels' lanes ([`GroundRun::pass`]): each
 //! lane is the span arriving at its wheel from the one ahead, its anchors loaded from arrays stored
-//! one lane on, the peaks gathered wheel by wheel; in a lane group with a peak under any of its
-//! spans every span is worked out and those not bent are masked off. [`GroundRun::bends`] states the law a span at a time, for the
+//! one lane on, the peaks gathered wheel by wheel; every span is worked out and those not bent are
+//! masked off, with no branch (on a rough course almost every lane group has a bent span). [`GroundRun::bends`] states the law a span at a time, for the
 //! energy, and the lanes are held to it (`lanes_agree_with_the_scalar_law`).
 //!
 //! Left out: the ground under the spans to the sprocket and the idler, a span over two peaks
@@ -258,25 +258,16 @@ impl GroundRun {
             lifted.select(ld(wheels.vz), slope * v_lanes).store(&mut out.anchor_vz, at + 1);
             ld(wheels.s).store(&mut out.s, at + 1);
         }
-        // per lane group, whether a span in it has a peak under it at all (on most courses most
-        // spans, on level ground none)
-        let mut peaked = [false; MAX_WHEELS / LANES];
         for i in 0..self.count {
             (out.peak_u[i], out.peak_z[i]) = match self.span_behind[i] {
                 Some(k) => self.peaks[k].at(wheels.s[i]),
                 None => (0.0, f64::NEG_INFINITY),
             };
-            peaked[i / LANES] |= out.peak_z[i] > f64::NEG_INFINITY;
         }
         let margin = V::splat(token, self.margin);
         let (mut stretch, mut rate, mut travel) = ([zero; 2], [zero; 2], [zero; 2]);
-        for (g, &peaked) in peaked.iter().enumerate().take(groups) {
+        for g in 0..groups {
             let at = g * LANES;
-            if !peaked {
-                zero.store(&mut out.ahead_per_height, at);
-                zero.store(&mut out.behind_per_height, at);
-                continue;
-            }
             let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
             let on = |a: &[f64; MAX_WHEELS + LANES]| V::load(token, a, at + 1);
             let ahead = |a: &[f64; MAX_WHEELS + LANES]| V::load(token, a, at);
