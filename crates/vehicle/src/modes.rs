@@ -7,7 +7,8 @@
 //! top runs' string modes, and their velocities. Dampers with different bump and rebound
 //! coefficients linearise to their mean (the central difference straddles zero velocity). The
 //! driving and steering controllers are part of the model, so surge and yaw have (controller)
-//! modes too; free rigid-body motions (zero eigenvalues) are not reported. On flat ground the linear model does not depend on speed.
+//! modes too; free rigid-body motions (zero eigenvalues) are not reported. On flat ground the
+//! linear model does not depend on speed.
 //!
 //! Per complex pair λ = −n ± i·p: natural frequency |λ|/2π, damped frequency p/2π, damping ratio
 //! n/|λ|, decrement e^{−nT1/2} (successive extremes on opposite sides), logarithmic decrement

@@ -442,11 +442,7 @@ impl Model {
                 [&terrain.left, &terrain.right].map(|line| terrain::RollingEnvelope::new(line, half_shoe));
             let ends: Vec<_> = wheels
                 .iter()
-                .map(|w| {
-                    let st = &w.station;
-                    let x = w.pivot.x - st.arm_length * st.static_arm_angle.cos();
-                    (usize::from(!w.left), w.rolling_radius, x)
-                })
+                .map(|w| (usize::from(!w.left), w.rolling_radius, w.static_centre().x))
                 .collect();
             GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], track.shoe_thickness, track.shoe_pitch)
         });

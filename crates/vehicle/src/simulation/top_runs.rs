@@ -266,10 +266,19 @@ mod tests {
         let depth = |energy: f64| (2.0 * energy / pad.pad_stiffness).sqrt();
         let (mut deepest, mut at_rest, mut steps_resting): (f64, f64, usize) = (0.0, 0.0, 0);
         let mut stopping_depth: f64 = 0.0;
-        for step in 0..20_000 {
-            if step > 0 {
-                sim.step().unwrap();
+        {
+            let (model, st, arms) = (&sim.model, &sim.state, &sim.arms);
+            let (ends, _) = model.top_run_shapes(st, st.vel.x);
+            for (k, run) in model.top_runs.iter().enumerate() {
+                let Some(run) = run else { continue };
+                for wheel in &run.wheels[..run.wheel_count] {
+                    let arm = (arms.cos[wheel.index], arms.sin[wheel.index]);
+                    at_rest = at_rest.max(depth(run.wheel_energy(&run.rest, &ends[k], wheel, arm, &pad)));
+                }
             }
+        }
+        for _ in 0..20_000 {
+            sim.step().unwrap();
             let (model, st, arms) = (&sim.model, &sim.state, &sim.arms);
             let (ends, _) = model.top_run_shapes(st, st.vel.x);
             let mut resting = false;
@@ -282,9 +291,6 @@ mod tests {
                     let arm = (arms.cos[wheel.index], arms.sin[wheel.index]);
                     let pressed = depth(run.wheel_energy(&st.top_q[k], &ends[k], wheel, arm, &pad));
                     deepest = deepest.max(pressed);
-                    if step == 0 {
-                        at_rest = at_rest.max(depth(run.wheel_energy(&run.rest, &ends[k], wheel, arm, &pad)));
-                    }
                     resting |= pressed > 0.0;
                 }
             }
