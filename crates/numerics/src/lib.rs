@@ -18,6 +18,7 @@
 pub mod lanes;
 pub mod ode;
 pub mod per_axis;
+pub mod smooth_step;
 pub mod sos;
 pub mod spectrum;
 pub mod stats;

@@ -5,19 +5,24 @@
 //! ground. Where the ground between two wheels stands above the straight line from one wheel's
 //! shoe to the other's (a bump, a hump, a kerb between them), the taut track cannot pass through
 //! it and is bent over it. [`SpanPeaks`] precomputes, for a span of one length whose rear end
-//! stands at each sample of a line, the point of the line standing farthest above that chord:
+//! stands at each sample of a line, the point of the line standing farthest above that chord,
+//! what stands next to either end faded out:
 //!
 //! ```text
-//! P(s) = argmax over s + m ≤ u ≤ s + d − m of  z(u) − [z(s) + (z(s + d) − z(s))·(u − s)/d]
+//! r(s, u) = {z(u) − [z(s) + (z(s + d) − z(s))·(u − s)/d]}·F(u − s)·F(s + d − u)
+//! P(s) = argmax over s + m ≤ u ≤ s + d − m of r(s, u)
 //! ```
 //!
-//! with d the span's length and m the margin next to either end held by the wheel there (half a
-//! shoe: the shoe under a wheel is one rigid link). The line is the shoes' pin line on the ground
+//! with d the span's length, m the margin next to either end held by the wheel there (half a
+//! shoe: the shoe under a wheel is one rigid link) and F rising smoothly (3t² − 2t³) from 0 at m to
+//! 1 at 2m, so that a point reaching the margin has faded out before it leaves. The line is the shoes' pin line on the ground
 //! (the ground's rolling envelope for half a shoe's thickness), so a string lying on level ground
 //! touches it everywhere and stands above nothing. Where nothing stands above the chord the entry
-//! is empty (its height −∞), so one comparison rejects it. A look-up is one array read; the
-//! stepping code then takes the string's bend over P with the span's actual ends, which sit on or
-//! above the ground.
+//! is empty (its height −∞), so one comparison rejects it; each entry keeps its faded rise r. Between two samples the peak moves
+//! on the straight line from one sample's to the next one's (on the pin line itself where the two
+//! are neighbouring samples of it), so that the bend over it changes with the span's place without
+//! a step, and the look-up gives the rate at which it moves; next to an empty entry there is no
+//! peak. The stepping code then takes the string's bend over P with the span's actual ends.
 //!
 //! One point stands for the whole ground under the span: over two bumps between the same wheels
 //! the string's length and pull are those over the higher one alone.
@@ -35,8 +40,10 @@ pub struct SpanPeaks {
     inv_ds: f64,
     /// m, the span's length.
     span: f64,
-    /// Per sample: the peak's place along the line and its height (−∞ where none).
-    peaks: Vec<(f64, f64)>,
+    /// Per sample, for the rear end between it and the next sample: the peak's place along the
+    /// line, its height (−∞ where none) and how far it stands above the chord, faded next to the
+    /// ends (0 where none), each at the sample and its change to the next.
+    intervals: Vec<[f64; 6]>,
 }
 
 impl SpanPeaks {
@@ -53,29 +60,59 @@ impl SpanPeaks {
         // the samples strictly inside the span, the margin off either end
         let first = (margin / ds).floor() as usize + 1;
         let reach = ((span - margin) / ds).ceil() as usize;
-        let peaks = (0..nodes)
+        // faded in from the margin to twice it off either end (the shoe under a wheel takes what
+        // stands next to it), by the samples' offset from the rear end
+        let fade = |d: f64| {
+            if margin == 0.0 {
+                return 1.0;
+            }
+            numerics::smooth_step::smooth_step((d - margin) / margin, 0.0).0
+        };
+        let weight: Vec<f64> = (0..reach.max(first))
+            .map(|offset| {
+                let d = offset as f64 * ds;
+                let inside = offset >= first && d >= margin && d <= span - margin;
+                if inside {
+                    fade(d) * fade(span - d)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let peaks: Vec<(f64, f64, f64)> = (0..nodes)
             .map(|k| {
                 let s = s0 + k as f64 * ds;
                 let (z_rear, z_front) = (height[k], line.at(s + span).0);
                 let per_metre = (z_front - z_rear) / span;
-                let mut best = (s, f64::NEG_INFINITY);
+                let mut best = (s, f64::NEG_INFINITY, 0.0);
                 let mut highest = NOT_ABOVE;
-                let inside = height.iter().enumerate().take((k + reach).min(nodes)).skip(k + first);
-                for (j, &z) in inside {
-                    let u = s0 + j as f64 * ds;
-                    if u < s + margin || u > s + span - margin {
-                        continue;
-                    }
-                    let rise = z - (z_rear + per_metre * (u - s));
+                let under = height[k..nodes.min(k + weight.len())].iter().zip(&weight).enumerate();
+                for (offset, (&z, &w)) in under.skip(first) {
+                    let d = offset as f64 * ds;
+                    let rise = (z - (z_rear + per_metre * d)) * w;
                     if rise > highest {
                         highest = rise;
-                        best = (u, z);
+                        best = (s + d, z, rise);
                     }
                 }
                 best
             })
             .collect();
-        SpanPeaks { s0, inv_ds: 1.0 / ds, span, peaks }
+        // next to a sample without a peak, the other's stands still while its rise goes to 0 at
+        // the empty one
+        let intervals = peaks
+            .windows(2)
+            .map(|pair| {
+                let ((u0, z0, r0), (u1, z1, r1)) = (pair[0], pair[1]);
+                match (z0 == f64::NEG_INFINITY, z1 == f64::NEG_INFINITY) {
+                    (false, false) => [u0, u1 - u0, z0, z1 - z0, r0, r1 - r0],
+                    (false, true) => [u0, 0.0, z0, 0.0, r0, -r0],
+                    (true, false) => [u1, 0.0, z1, 0.0, 0.0, r1],
+                    (true, true) => [u0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
+                }
+            })
+            .collect();
+        SpanPeaks { s0, inv_ds: 1.0 / ds, span, intervals }
     }
 
     /// m, the span's length the peaks were found for.
@@ -83,18 +120,37 @@ impl SpanPeaks {
         self.span
     }
 
-    /// The peak (its place along the line and its height, m; the height −∞ where none) under the
-    /// span whose rear end stands at the sample at or before `s`; none off the line's samples.
+    /// The peak under the span whose rear end stands at `s`, between the peaks of the samples
+    /// either side: its place along the line, its height (m; −∞ where none) and how far it stands
+    /// above the chord (m), each followed by its rate with `s` (1). Next to a sample without a
+    /// peak, the other's peak stands still while its rise goes to 0 at the empty sample, so the
+    /// rise never steps; none between two empty samples, and off the line's samples.
     #[inline(always)]
-    pub fn at(&self, s: f64) -> (f64, f64) {
-        let u = (s - self.s0) * self.inv_ds;
+    pub fn at(&self, s: f64) -> [f64; 6] {
+        let ([u, du, z, dz, r, dr], f) = self.interval(s);
+        let g = self.inv_ds;
+        [u + f * du, du * g, z + f * dz, dz * g, r + f * dr, dr * g]
+    }
+
+    /// What [`Self::at`] interpolates, for callers that do it on lanes: the entry of the samples
+    /// either side of `s` (each of place, height and rise at the sample before, then its change to
+    /// the next; an entry without a peak off the line's samples) and how far `s` is between them
+    /// (1, from 0 at the one before).
+    #[inline(always)]
+    pub fn interval(&self, s: f64) -> (&[f64; 6], f64) {
+        const NONE: [f64; 6] = [0.0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0];
+        let x = (s - self.s0) * self.inv_ds;
         // through u32, whose saturating conversion is a clamp (NaN to 0)
-        let k = u as u32 as usize;
-        if u >= 0.0 && k < self.peaks.len() {
-            self.peaks[k]
-        } else {
-            (s, f64::NEG_INFINITY)
+        let k = x as u32 as usize;
+        match self.intervals.get(k) {
+            Some(entry) if x >= 0.0 => (entry, x - k as f64),
+            _ => (&NONE, 0.0),
         }
+    }
+
+    /// 1/m, the samples per metre the peaks' rates are taken over.
+    pub fn per_metre(&self) -> f64 {
+        self.inv_ds
     }
 }
 
@@ -115,7 +171,7 @@ mod tests {
         for slope in [0.0, 0.05, -0.2] {
             let peaks = SpanPeaks::new(&line(|s| slope * s, 20.0, 0.05), 0.7, 0.08);
             for k in 0..300 {
-                let (_, z) = peaks.at(1.0 + 0.05 * k as f64);
+                let z = peaks.at(1.0 + 0.05 * k as f64)[2];
                 assert_eq!(z, f64::NEG_INFINITY, "slope {slope}: a peak at sample {k}");
             }
         }
@@ -129,22 +185,59 @@ mod tests {
     fn the_peak_under_a_span_is_the_bumps_top() {
         let bump = |s: f64| (0.1 - 0.5 * (s - 10.0).abs()).max(0.0);
         let peaks = SpanPeaks::new(&line(bump, 20.0, 0.05), 0.7, 0.08);
-        let (u, z) = peaks.at(9.7);
+        // between samples, and the samples either side agree
+        let [u, du, z, dz, ..] = peaks.at(9.72);
         assert!((u - 10.0).abs() < 1e-9, "peak at {u}");
         // the pin line of a 1 mm circle stands 1 mm above the bump's top
         assert!((z - 0.101).abs() < 1e-6, "peak height {z}");
+        assert!(du.abs() < 1e-6 && dz.abs() < 1e-6, "the peak moves at {du}, {dz}");
         // the span from the top to 0.7 m on: the far flank falls away below the chord
-        assert_eq!(peaks.at(10.01).1, f64::NEG_INFINITY);
+        assert_eq!(peaks.at(10.01)[2], f64::NEG_INFINITY);
         // the span from 10.5, past the bump
-        assert_eq!(peaks.at(10.5).1, f64::NEG_INFINITY);
+        assert_eq!(peaks.at(10.5)[2], f64::NEG_INFINITY);
     }
 
     /// Off the samples, and at NaN, the look-up finds nothing.
     #[test]
     fn off_the_line_there_is_no_peak() {
         let peaks = SpanPeaks::new(&line(|s| (s * 3.0).sin() * 0.05, 10.0, 0.05), 0.7, 0.08);
-        for s in [-100.0, 1e9, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            assert_eq!(peaks.at(s).1, f64::NEG_INFINITY, "at {s}");
+        for s in [-100.0, 1e9, 10.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(peaks.at(s)[2], f64::NEG_INFINITY, "at {s}");
         }
+    }
+
+    /// Between two samples the peak lies on the line from one sample's peak to the next one's, in
+    /// proportion to where the span's rear end stands, and moves at their difference over the
+    /// spacing; on a smooth bump's cap the two are neighbouring points of the line.
+    #[test]
+    fn between_samples_the_peak_moves_from_one_samples_to_the_next() {
+        let ds = 0.05;
+        let cap = |s: f64| 0.2 * (1.0 - ((s - 10.0) / 0.6).powi(2)).max(0.0);
+        let peaks = SpanPeaks::new(&line(cap, 20.0, ds), 1.0, 0.08);
+        let mut moved = 0;
+        for k in 180..200 {
+            let s = k as f64 * ds;
+            let [u0, _, z0, ..] = peaks.at(s);
+            let [u1, _, z1, ..] = peaks.at(s + ds);
+            if z0 == f64::NEG_INFINITY || z1 == f64::NEG_INFINITY {
+                continue;
+            }
+            let [u, du, z, dz, ..] = peaks.at(s + 0.25 * ds);
+            let close = |x: f64, y: f64| (x - y).abs() < 1e-12;
+            assert!(close(u, u0 + 0.25 * (u1 - u0)) && close(z, z0 + 0.25 * (z1 - z0)), "at sample {k}");
+            assert!(close(du, (u1 - u0) / ds) && close(dz, (z1 - z0) / ds), "rates at sample {k}");
+            assert!((u1 - u0).abs() <= ds + 1e-12, "the peak jumped from {u0} to {u1}");
+            moved += usize::from(u1 != u0);
+        }
+        assert!(moved > 5, "the peak moved at only {moved} samples");
+        // across every sample, into and out of the stretch with peaks, the rise does not step
+        let mut rising = 0;
+        for k in 150..250 {
+            let s = k as f64 * ds;
+            let (before, after) = (peaks.at(s - 1e-9)[4], peaks.at(s + 1e-9)[4]);
+            assert!((before - after).abs() < 1e-8, "the rise steps at sample {k}: {before} to {after}");
+            rising += usize::from(before > 0.0);
+        }
+        assert!(rising > 10, "a peak under only {rising} samples");
     }
 }

@@ -22,27 +22,32 @@ fn half_round(v: &VehicleParams, at: f64) -> terrain::Profile {
         .unwrap()
 }
 
-/// Crawling over a 0.2 m half-round, the second left road wheel's centre rises by the whole
-/// 0.2 m less what its pad gives under the extra load it carries on top (ΔN/k_pad): a wheel rolls
-/// over an obstacle, it does not average it over a footprint (which would make it ≈ 0.09 m).
-/// (The first rides on the belt, its tight end span up to the sprocket holding it clear of the
-/// ground.) Smooth shoes, so that no joint dip (≤ 1.2 mm) sits under the wheel at either instant.
+/// Crawling over a 0.2 m half-round, the second left road wheel's centre, when it stands over the
+/// bump's top, has risen by the whole 0.2 m less what its pad gives under the extra load it
+/// carries there (ΔN/k_pad): a wheel rolls over an obstacle, it does not average it over a
+/// footprint (which would make it ≈ 0.09 m). (The first rides on the belt, its tight end span up
+/// to the sprocket holding it clear of the ground.) Over the top the ground is level and the wheel
+/// at the top of its path, so the pad's damping adds nothing there. Smooth shoes, so that no joint
+/// dip (≤ 1.2 mm) sits under the wheel at either instant.
 #[test]
 fn a_road_wheel_crawling_over_a_half_round_rises_by_its_height() {
     let v = m113_without_engine();
     let pad = v.track.pad_stiffness;
-    let ground = half_round(&v, 12.0);
+    let (leading_edge, radius) = (12.0, 0.2);
+    let ground = half_round(&v, leading_edge);
     let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
     let mut sim = Simulation::with_settings(v, ground, Manoeuvre::constant(0.3), Vec::new(), smooth).unwrap();
     let before = sim.wheel(1);
     assert!(before.in_contact, "the second road wheel is off the ground at rest");
+    let off_top = |w: &WheelSample| (w.path_distance - (leading_edge + radius)).abs();
     let mut top = before;
     for _ in 0..60_000 {
         sim.step().unwrap();
-        if sim.wheel(1).height > top.height {
+        if off_top(&sim.wheel(1)) < off_top(&top) {
             top = sim.wheel(1);
         }
     }
+    assert!(off_top(&top) < 1e-3, "the wheel came no nearer than {} m to the top", off_top(&top));
     let rise = top.height - before.height;
     let pad_gives = (top.ground_force - before.ground_force) / pad;
     assert!((rise + pad_gives - 0.2).abs() < 1e-3, "the wheel rose {rise} m, its pad gave {pad_gives} m");
@@ -136,8 +141,12 @@ fn beyond_first_order(errors: &[Vec<f64>], steps: &[f64]) -> Vec<f64> {
 
 /// The energy's error (J) from its start every 10 ms of `seconds` at `speed` (m/s) over `ground`
 /// at the step `dt`, `watch` shown the simulation at the start and after every step. Without the
-/// ground run's bend over the ground between the wheels, whose forces are not yet the gradient of
-/// the energy it stores (`running_gear/ground_run.rs`).
+/// ground run's bend over the ground between the wheels: its forces are the gradient of the energy
+/// it stores (`simulation::energy`'s test holds them to it with the bend on), but where the peak
+/// under a span passes from one bump to another between two samples of the ground it moves fast,
+/// and the short, steep pushes that gives leave a first-order step's error falling more slowly
+/// than this test asks (135, 72, 40, 24, 16 J from 0.2 ms to 12.5 µs on this road, a remainder
+/// beyond the first order of 8 J where this asks below 1.8; `running_gear/ground_run.rs`).
 fn energy_errors(
     v: &VehicleParams,
     ground: &terrain::Profile,
@@ -302,8 +311,8 @@ fn step_at(v: &VehicleParams, at: f64) -> terrain::Profile {
 /// taken), not by stepping. Stopped and settled, the dampers, the inertia and the drive force drop
 /// out, so the two agree to 0.2 % of the pitch change and 0.5 mm in height (it comes out 1e-9 of it).
 /// Without the ground run's bend over the step's edge between the wheels, whose push along the
-/// path (1.1 kN here, towards the foot of the step) the drive force would hold, and which the
-/// equilibrium leaves out.
+/// path the drive force would hold, at the ground rather than where the belt pushes, which the
+/// equilibrium (no balance along the path) leaves out.
 #[test]
 fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     let v = m113_without_engine();

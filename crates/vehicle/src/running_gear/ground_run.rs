@@ -1,10 +1,13 @@
 //! The ground run's spans between neighbouring road wheels on the ground: the belt bent over what
 //! stands between two wheels.
 //!
-//! **Geometry.** Under a loaded road wheel the shoe lies on the ground, its pin at the ground's pin
-//! line (the ground's rolling envelope for half a shoe's thickness); under a wheel in the air, at
-//! the wheel's own pin circle's lowest point. Between two wheels the span is a string from one
-//! such anchor to the other. Where the ground's pin line between them stands above that chord the
+//! **Geometry.** The shoe under a road wheel lies against the wheel's running surface, its pin half
+//! a shoe above the shoe's underside: at `z − R + d` (z the wheel centre, R its rolling radius, d
+//! the wheel's dip into a shoe joint, `shoes.rs`, which lowers the wheel but not the shoe) plus half
+//! a shoe. The compliance between wheel and ground (the pad) is taken beneath the shoe, so a wheel
+//! pressed into its pad takes its shoe down with it and a wheel in the air takes it up. Between two
+//! wheels the span is a string from one such anchor to the other. Where the ground's pin line (the
+//! ground's rolling envelope for half a shoe's thickness) between them stands above that chord the
 //! taut track is bent over it: the string runs from the wheel ahead, A, over the peak P, to the
 //! wheel behind, B, and the loop is longer by
 //!
@@ -13,35 +16,45 @@
 //! ```
 //!
 //! which the belt's tension takes in with its stretch (`track_belt.rs`). P is the point of the pin
-//! line farthest above the chord, precomputed per sample for the span's length at rest
-//! ([`terrain::SpanPeaks`], half a shoe's pitch off either wheel: the shoe under a wheel is one
-//! rigid link); the bend is then taken with the anchors where they are.
+//! line farthest above the chord between the ground under the two wheels, precomputed per sample
+//! for the span's length at rest ([`terrain::SpanPeaks`], half a shoe's pitch off either wheel:
+//! the shoe under a wheel is one rigid link); the bend is then taken with the anchors where they
+//! are.
 //!
-//! **Loads.** V(L) = ∫T dL acts on each anchor as −T·∂ΔL/∂A, the string statics: T·(â + ê) on the
-//! wheel ahead and T·(b̂ − ê) on the one behind, with â, b̂ the unit directions from the wheels to P
-//! and ê the chord's from B to A. The vertical parts lift the two wheels: the shoe has no mass, so
-//! a wheel stands on whichever holds its shoe up more, the ground through the pad or the belt
-//! (`road_wheels.rs`, the contact pass, takes the larger); their sum, the ground's push up on the
-//! belt at P, carries the vehicle over the bump. The horizontal
-//! parts, T·(â + b̂)ₓ together, push the vehicle along its path (back, climbing onto the bump's
-//! front). Moving along the path at v and the wheels rising at their speeds lengthens the loop at
-//! ∂ΔL/∂A·Ȧ + ∂ΔL/∂B·Ḃ, which the belt's damping sees.
+//! **Loads.** The anchors are functions of where the wheels are (their heights and their places
+//! along the path), so the belt's energy V(L) = ∫T dL acts on each wheel as −T·∂ΔL/∂A, the string
+//! statics: T·(â + ê) on the wheel ahead and T·(b̂ − ê) on the one behind, with â, b̂ the unit
+//! directions from the wheels to P and ê the chord's from B to A. The vertical parts lift the two
+//! wheels, on top of their pads' push (their sum, the ground's push up on the belt at P, carries
+//! the vehicle over the bump; a wheel the belt lifts by more than its load leaves the ground). The
+//! parts along the path (with the vertical part's share through the joint dip's slope) act on each
+//! wheel's centre as the pad's own push along the path does (`road_wheels.rs`, the contact pass:
+//! on the hull at the wheel's lever and through the arm's swing). So the forces are the gradient
+//! of the energy the bends store (`simulation/energy.rs`). Moving along the path at v and
+//! the wheels rising at their speeds lengthens the loop at ∂ΔL/∂A·Ȧ + ∂ΔL/∂B·Ḃ, which the belt's
+//! damping sees.
 //!
 //! **Lanes.** The stepping loop runs the law on the road wheels' lanes ([`GroundRun::pass`]): each
 //! lane is the span arriving at its wheel from the one ahead, its anchors loaded from arrays stored
 //! one lane on, the peaks gathered wheel by wheel; every span is worked out and those not bent are
-//! masked off, with no branch (on a rough course almost every lane group has a bent span). [`GroundRun::bends`] states the law a span at a time, for the
-//! energy, and the lanes are held to it (`lanes_agree_with_the_scalar_law`).
+//! masked off, with no branch (on a rough course almost every lane group has a bent span).
+//! [`GroundRun::bends`] states the law a span at a time, for the energy, and the lanes are held to
+//! it (`lanes_agree_with_the_scalar_law`).
+//!
+//! **Continuity.** The peak is [`terrain::SpanPeaks`]'s between the samples either side of the
+//! rear wheel (moving with it), faded out next to either wheel, and the bend is faded in over a
+//! peak barely above the chord between the ground under the two wheels (up to `full_rise`, a
+//! pad's give under a wheel's load: nearer, how the pads give decides whether the belt meets it):
+//! so the added length never steps as the vehicle moves, and the peak's movement and the fade are
+//! in the rear wheel's push.
 //!
 //! Left out: the ground under the spans to the sprocket and the idler, a span over two peaks
-//! (the higher stands for both), the string's wrap round the peak's curve (it is bent at a point),
-//! the arms' swing in the horizontal parts (the wheels are taken to move along the path with the
-//! hull, the push acting at the centre of mass), and the shoes' heights as unknowns of their own
-//! (taken on the ground or at their wheel's pin circle, not solved for between pad, belt and
-//! ground). So the forces are not exactly the gradient of the energy the bend stores, and the
-//! energy tests run without it (docs/vehicle-model.md, "The ground run on the ground").
+//! (the higher stands for both; where the higher passes from one bump to another, the peak crosses
+//! the air between them within a sample's travel), and the string's wrap round the peak's curve
+//! (it is bent at a point).
 
 use numerics::lanes::{LaneMask, Lanes, LANES};
+use numerics::smooth_step::{smooth_step, smooth_step_lanes};
 
 use crate::params::MAX_WHEELS;
 
@@ -60,9 +73,12 @@ pub(crate) struct GroundRun {
     peaks: Vec<terrain::SpanPeaks>,
     /// m, per wheel: its rolling radius (wheel plus shoe).
     rolling_radius: [f64; MAX_WHEELS],
-    /// m, half the shoe's thickness: the pins above the ground; half a pitch: the margin.
+    /// m, half the shoe's thickness: the pins above the shoe's underside.
     half_shoe: f64,
-    margin: f64,
+    /// 1/m, over how far a peak's rise above the chord between the ground under its wheels.
+    inv_full_rise: f64,
+    /// 1/m, per wheel: the samples per metre of its span's peaks (0 without one).
+    per_metre: [f64; MAX_WHEELS],
     count: usize,
 }
 
@@ -76,16 +92,21 @@ pub(crate) struct GroundRunPass {
     s: [f64; MAX_WHEELS + LANES],
     anchor: [f64; MAX_WHEELS + LANES],
     anchor_vz: [f64; MAX_WHEELS + LANES],
-    /// Per wheel, the peak under the span behind it: place (m) and height (m, −∞ where none).
-    peak_u: [f64; MAX_WHEELS],
-    peak_z: [f64; MAX_WHEELS],
-    /// Per span (the lane of its rear wheel): ∂ΔL/∂z of its front anchor, and of its rear one (1).
+    /// Per wheel, the peak under the span behind it as [`terrain::SpanPeaks::interval`] gives it:
+    /// place (m), height (m, −∞ where none) and rise (m) at the sample before, each followed by
+    /// its change to the next; and how far the wheel is between the two (1).
+    peak: [[f64; MAX_WHEELS]; 6],
+    peak_between: [f64; MAX_WHEELS],
+    /// Per span (the lane of its rear wheel): ∂ΔL/∂z and ∂ΔL/∂s of its front anchor, and of its
+    /// rear one (1).
     ahead_per_height: [f64; MAX_WHEELS + LANES],
+    ahead_per_travel: [f64; MAX_WHEELS + LANES],
     behind_per_height: [f64; MAX_WHEELS],
-    /// Per side: ∂ΔL/∂s with every anchor moved along the path (1).
-    per_travel: [f64; 2],
+    behind_per_travel: [f64; MAX_WHEELS],
     /// N, per wheel: the belt's lift on it from the ground beneath its spans.
     pub lift: [f64; MAX_WHEELS],
+    /// N, per wheel: the belt's push on it along the path from the same (at its centre).
+    pub push: [f64; MAX_WHEELS],
 }
 
 impl Default for GroundRunPass {
@@ -95,18 +116,20 @@ impl Default for GroundRunPass {
             s: [0.0; MAX_WHEELS + LANES],
             anchor: [0.0; MAX_WHEELS + LANES],
             anchor_vz: [0.0; MAX_WHEELS + LANES],
-            peak_u: [0.0; MAX_WHEELS],
-            peak_z: [f64::NEG_INFINITY; MAX_WHEELS],
+            peak: [[0.0; MAX_WHEELS]; 6],
+            peak_between: [0.0; MAX_WHEELS],
             ahead_per_height: [0.0; MAX_WHEELS + LANES],
+            ahead_per_travel: [0.0; MAX_WHEELS + LANES],
             behind_per_height: [0.0; MAX_WHEELS],
-            per_travel: [0.0; 2],
+            behind_per_travel: [0.0; MAX_WHEELS],
             lift: [0.0; MAX_WHEELS],
+            push: [0.0; MAX_WHEELS],
         }
     }
 }
 
 /// One road wheel as a span's end: where it stands along its line, its height and vertical
-/// speed, and the ground beneath it.
+/// speed, and its dip into a shoe joint.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SpanEnd {
     /// m, path distance of the wheel centre.
@@ -114,11 +137,18 @@ pub(crate) struct SpanEnd {
     /// m and m/s, the wheel centre's height and vertical speed, world frame.
     pub z: f64,
     pub vz: f64,
-    /// m, the ground beneath it as its pad sees it, less the shoe-joint dip (which is in the
-    /// wheel's running surface, not under the shoe): the rolling envelope less the rolling radius.
-    pub ground: f64,
-    /// 1, its slope along the path.
-    pub ground_slope: f64,
+    /// m and 1, the wheel's dip into a shoe joint (`shoes.rs`) and its slope along the path.
+    pub dip: f64,
+    pub dip_slope: f64,
+}
+
+/// What the bends give a side's loop and each wheel (the model's wheel order), span by span.
+pub(crate) struct Bends {
+    /// Per side: m, the added length, and m/s, its rate.
+    pub stretch: [(f64, f64); 2],
+    /// Per wheel: ∂ΔL/∂z of its anchor, and ∂ΔL/∂s with the anchor riding on the wheel (1).
+    pub per_height: [f64; MAX_WHEELS],
+    pub per_travel: [f64; MAX_WHEELS],
 }
 
 /// Where the wheels stand, as the lanes take them (the model's wheel order).
@@ -127,21 +157,20 @@ pub(crate) struct Wheels<'a> {
     pub s: &'a [f64; MAX_WHEELS],
     pub z: &'a [f64; MAX_WHEELS],
     pub vz: &'a [f64; MAX_WHEELS],
-    /// m and 1, the ground beneath each as its pad sees it (with the shoe-joint dip) and its slope,
-    /// and the dip's height and slope.
-    pub ground: (&'a [f64; MAX_WHEELS], &'a [f64; MAX_WHEELS]),
+    /// m and 1, each wheel's dip into a shoe joint and its slope.
     pub dip: &'a [[f64; MAX_WHEELS]; 2],
 }
 
 impl GroundRun {
     /// The spans between neighbouring road wheels `wheels` (each: its side, 0 left or 1 right, its
     /// rolling radius, and its hull-frame x at rest; each side's front to rear), over the pin lines
-    /// `pin_lines` (left, right), shoes of thickness `shoe_thickness` and pitch `shoe_pitch`.
+    /// `pin_lines` (left, right), shoes of thickness `shoe_thickness` and pitch `shoe_pitch`, the
+    /// bends counting in full over peaks `full_rise` (m, positive) above the ground's chord.
     pub fn new(
         wheels: &[(usize, f64, f64)],
         pin_lines: [&terrain::RollingEnvelope; 2],
-        shoe_thickness: f64,
-        shoe_pitch: f64,
+        (shoe_thickness, shoe_pitch): (f64, f64),
+        full_rise: f64,
     ) -> Self {
         assert!(wheels.len() <= MAX_WHEELS);
         let margin = 0.5 * shoe_pitch;
@@ -154,7 +183,8 @@ impl GroundRun {
             peaks: Vec::new(),
             rolling_radius: [0.0; MAX_WHEELS],
             half_shoe: 0.5 * shoe_thickness,
-            margin,
+            inv_full_rise: 1.0 / full_rise,
+            per_metre: [0.0; MAX_WHEELS],
             count: wheels.len(),
         };
         let mut tables: Vec<(usize, f64)> = Vec::new();
@@ -173,6 +203,7 @@ impl GroundRun {
                 tables.len() - 1
             });
             run.span_behind[i] = Some(k);
+            run.per_metre[i] = run.peaks[k].per_metre();
             run.spanned[i] = 1.0;
         }
         run
@@ -186,30 +217,23 @@ impl GroundRun {
     /// The anchor (m, height of the shoe's pin under the wheel) and its vertical speed (m/s), the
     /// track moving along its path at `v` (m/s).
     fn anchor(&self, i: usize, end: &SpanEnd, v: f64) -> (f64, f64) {
-        let bottom = end.z - self.rolling_radius[i];
-        // pressed into its pad, the wheel's shoe lies on the ground; lifted, it hangs under it
-        if bottom > end.ground {
-            (bottom + self.half_shoe, end.vz)
-        } else {
-            (end.ground + self.half_shoe, end.ground_slope * v)
-        }
+        (end.z - self.rolling_radius[i] + end.dip + self.half_shoe, end.vz + end.dip_slope * v)
     }
 
-    /// The law a span at a time: per side, what the bends add to the loop's length and its rate,
-    /// per wheel ∂ΔL/∂z of its anchor, and per side ∂ΔL/∂s, the track moving along its path at `v`
-    /// (m/s) with the wheels where `ends` says (the model's wheel order).
-    pub fn bends(&self, ends: &[SpanEnd], v: f64) -> ([(f64, f64); 2], [f64; MAX_WHEELS], [f64; 2]) {
-        let (mut stretch, mut per_height, mut per_travel) = ([(0.0, 0.0); 2], [0.0; MAX_WHEELS], [0.0; 2]);
+    /// The law a span at a time, the track moving along its path at `v` (m/s) with the wheels where
+    /// `ends` says (the model's wheel order).
+    pub fn bends(&self, ends: &[SpanEnd], v: f64) -> Bends {
+        let mut out =
+            Bends { stretch: [(0.0, 0.0); 2], per_height: [0.0; MAX_WHEELS], per_travel: [0.0; MAX_WHEELS] };
         for i in 1..self.count {
             let Some(k) = self.span_behind[i] else { continue };
             let (behind, ahead) = (&ends[i], &ends[i - 1]);
-            let (u, z) = self.peaks[k].at(behind.s);
+            let [u, du, z, dz, rise, d_rise] = self.peaks[k].at(behind.s);
             let (zb, vb) = self.anchor(i, behind, v);
             let (za, va) = self.anchor(i - 1, ahead, v);
             let chord = zb + (za - zb) * (u - behind.s) / (ahead.s - behind.s);
             // a table entry without a peak is −∞ high: below every chord
-            let inside = u >= behind.s + self.margin && u <= ahead.s - self.margin;
-            if !(inside && chord < z) {
+            if !(u > behind.s && u < ahead.s && chord < z) {
                 continue;
             }
             let (pa_x, pa_z) = (ahead.s - u, za - z);
@@ -219,22 +243,33 @@ impl GroundRun {
             let pb = (pb_x * pb_x + pb_z * pb_z).sqrt();
             let ab = (ab_x * ab_x + ab_z * ab_z).sqrt();
             let (inv_pa, inv_pb, inv_ab) = (1.0 / pa, 1.0 / pb, 1.0 / ab);
-            let (da_x, da_z) = (pa_x * inv_pa - ab_x * inv_ab, pa_z * inv_pa - ab_z * inv_ab);
-            let (db_x, db_z) = (pb_x * inv_pb + ab_x * inv_ab, pb_z * inv_pb + ab_z * inv_ab);
+            let (ahat_x, ahat_z, bhat_x, bhat_z) =
+                (pa_x * inv_pa, pa_z * inv_pa, pb_x * inv_pb, pb_z * inv_pb);
+            let (da_x, da_z) = (ahat_x - ab_x * inv_ab, ahat_z - ab_z * inv_ab);
+            // the peak moves with the rear end: ∂ΔL/∂P = −(â + b̂)
+            let peak_moving = (ahat_x + bhat_x) * du + (ahat_z + bhat_z) * dz;
+            let (db_x, db_z) = (bhat_x + ab_x * inv_ab - peak_moving, bhat_z + ab_z * inv_ab);
+            // faded in over a peak barely above the ground's chord, which the pads' give decides
+            let piece = pa + pb - ab;
+            let (w, dw) = smooth_step(rise * self.inv_full_rise, self.inv_full_rise);
+            let (da_x, da_z) = (w * da_x, w * da_z);
+            let (db_x, db_z) = (w * db_x + piece * dw * d_rise, w * db_z);
             let side = self.side[i];
-            stretch[side].0 += pa + pb - ab;
-            stretch[side].1 += (da_x + db_x) * v + da_z * va + db_z * vb;
-            per_height[i - 1] += da_z;
-            per_height[i] += db_z;
-            per_travel[side] += da_x + db_x;
+            out.stretch[side].0 += w * piece;
+            out.stretch[side].1 += (da_x + db_x) * v + da_z * va + db_z * vb;
+            // the anchor rides on its wheel: along the path it rises with the dip's slope
+            out.per_height[i - 1] += da_z;
+            out.per_height[i] += db_z;
+            out.per_travel[i - 1] += da_x + da_z * ahead.dip_slope;
+            out.per_travel[i] += db_x + db_z * behind.dip_slope;
         }
-        (stretch, per_height, per_travel)
+        out
     }
 
     /// m, what the bends add to each side's loop with the wheels where `ends` says (for the
     /// energy).
     pub fn stretch(&self, ends: &[SpanEnd]) -> [f64; 2] {
-        self.bends(ends, 0.0).0.map(|(length, _)| length)
+        self.bends(ends, 0.0).stretch.map(|(length, _)| length)
     }
 
     /// [`Self::bends`] on lanes, into `out`: the wheels where `wheels` says, the track moving along
@@ -246,26 +281,29 @@ impl GroundRun {
         let half = V::splat(token, 0.5);
         let half_shoe = V::splat(token, self.half_shoe);
         let v_lanes = V::splat(token, v);
+        let inv_full_rise = V::splat(token, self.inv_full_rise);
         for g in 0..groups {
             let at = g * LANES;
             let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
-            let bottom = ld(wheels.z) - ld(&self.rolling_radius);
-            let ground = ld(wheels.ground.0) + V::load(token, &wheels.dip[0], at);
-            let slope = ld(wheels.ground.1) + V::load(token, &wheels.dip[1], at);
-            // pressed into its pad, the wheel's shoe lies on the ground; lifted, it hangs under it
-            let lifted = ground.lt(bottom);
-            (lifted.select(bottom, ground) + half_shoe).store(&mut out.anchor, at + 1);
-            lifted.select(ld(wheels.vz), slope * v_lanes).store(&mut out.anchor_vz, at + 1);
+            let dip = V::load(token, &wheels.dip[0], at);
+            let dip_slope = V::load(token, &wheels.dip[1], at);
+            (ld(wheels.z) - ld(&self.rolling_radius) + dip + half_shoe).store(&mut out.anchor, at + 1);
+            (ld(wheels.vz) + dip_slope * v_lanes).store(&mut out.anchor_vz, at + 1);
             ld(wheels.s).store(&mut out.s, at + 1);
         }
+        // the peaks gathered wheel by wheel, interpolated on the lanes as `SpanPeaks::at` does
+        const NONE: [f64; 6] = [0.0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0];
         for i in 0..self.count {
-            (out.peak_u[i], out.peak_z[i]) = match self.span_behind[i] {
-                Some(k) => self.peaks[k].at(wheels.s[i]),
-                None => (0.0, f64::NEG_INFINITY),
+            let (entry, between) = match self.span_behind[i] {
+                Some(k) => self.peaks[k].interval(wheels.s[i]),
+                None => (&NONE, 0.0),
             };
+            for (field, &value) in out.peak.iter_mut().zip(entry) {
+                field[i] = value;
+            }
+            out.peak_between[i] = between;
         }
-        let margin = V::splat(token, self.margin);
-        let (mut stretch, mut rate, mut travel) = ([zero; 2], [zero; 2], [zero; 2]);
+        let (mut stretch, mut rate) = ([zero; 2], [zero; 2]);
         for g in 0..groups {
             let at = g * LANES;
             let ld = |a: &[f64; MAX_WHEELS]| V::load(token, a, at);
@@ -273,44 +311,60 @@ impl GroundRun {
             let ahead = |a: &[f64; MAX_WHEELS + LANES]| V::load(token, a, at);
             let (sb, zb, vb) = (on(&out.s), on(&out.anchor), on(&out.anchor_vz));
             let (sa, za, va) = (ahead(&out.s), ahead(&out.anchor), ahead(&out.anchor_vz));
-            let (u, z) = (ld(&out.peak_u), ld(&out.peak_z));
+            let (between, per_metre) = (ld(&out.peak_between), ld(&self.per_metre));
+            let field = |k: usize| ld(&out.peak[k]);
+            let (u, du) = (field(0) + between * field(1), field(1) * per_metre);
+            let (z, dz) = (field(2) + between * field(3), field(3) * per_metre);
+            let (rise, d_rise) = (field(4) + between * field(5), field(5) * per_metre);
             let (ab_x, ab_z) = (sa - sb, za - zb);
             let chord = zb + ab_z * (u - sb) / ab_x;
             // a lane without a span, or a table entry without a peak (−∞ high), is masked off
-            let bent =
-                ld(&self.spanned).ge(half).and((sb + margin).le(u)).and(u.le(sa - margin)).and(chord.lt(z));
+            let bent = ld(&self.spanned).ge(half).and(sb.lt(u)).and(u.lt(sa)).and(chord.lt(z));
             let (pa_x, pa_z) = (sa - u, za - z);
             let (pb_x, pb_z) = (sb - u, zb - z);
             let pa = (pa_x * pa_x + pa_z * pa_z).sqrt();
             let pb = (pb_x * pb_x + pb_z * pb_z).sqrt();
             let ab = (ab_x * ab_x + ab_z * ab_z).sqrt();
             let (inv_pa, inv_pb, inv_ab) = (pa.recip(), pb.recip(), ab.recip());
-            let (da_x, da_z) = (pa_x * inv_pa - ab_x * inv_ab, pa_z * inv_pa - ab_z * inv_ab);
-            let (db_x, db_z) = (pb_x * inv_pb + ab_x * inv_ab, pb_z * inv_pb + ab_z * inv_ab);
+            let (ahat_x, ahat_z, bhat_x, bhat_z) =
+                (pa_x * inv_pa, pa_z * inv_pa, pb_x * inv_pb, pb_z * inv_pb);
+            let (da_x, da_z) = (ahat_x - ab_x * inv_ab, ahat_z - ab_z * inv_ab);
+            // the peak moves with the rear end: ∂ΔL/∂P = −(â + b̂)
+            let peak_moving = (ahat_x + bhat_x) * du + (ahat_z + bhat_z) * dz;
+            let (db_x, db_z) = (bhat_x + ab_x * inv_ab - peak_moving, bhat_z + ab_z * inv_ab);
+            let piece = pa + pb - ab;
+            let (w, dw) = smooth_step_lanes(token, rise * inv_full_rise, inv_full_rise);
+            let (da_x, da_z) = (w * da_x, w * da_z);
+            let (db_x, db_z) = (w * db_x + piece * dw * d_rise, w * db_z);
             bent.select(da_z, zero).store(&mut out.ahead_per_height, at);
             bent.select(db_z, zero).store(&mut out.behind_per_height, at);
-            let piece = bent.select(pa + pb - ab, zero);
-            let along = bent.select(da_x + db_x, zero);
-            let growth = bent.select(along * v_lanes + da_z * va + db_z * vb, zero);
+            bent.select(da_x, zero).store(&mut out.ahead_per_travel, at);
+            bent.select(db_x, zero).store(&mut out.behind_per_travel, at);
+            let piece = bent.select(w * piece, zero);
+            let growth = bent.select((da_x + db_x) * v_lanes + da_z * va + db_z * vb, zero);
             let (left, right) = (ld(&self.left).ge(half), ld(&self.right).ge(half));
             stretch[0] += left.select(piece, zero);
             stretch[1] += right.select(piece, zero);
             rate[0] += left.select(growth, zero);
             rate[1] += right.select(growth, zero);
-            travel[0] += left.select(along, zero);
-            travel[1] += right.select(along, zero);
         }
         let sum = |x: V| x.to_array().iter().sum::<f64>();
         for k in 0..2 {
             out.stretch[k] = (sum(stretch[k]), sum(rate[k]));
-            out.per_travel[k] = sum(travel[k]);
         }
     }
 
-    /// The belt's lift on each wheel (into `pass.lift`) at the sides' tensions `tension` (N), and
-    /// the push along the path on each side (N).
+    /// The belt's lift on each wheel and its push along the path (into `pass.lift` and
+    /// `pass.push`, N) at the sides' tensions `tension` (N), the wheels' joint dips' slopes
+    /// `dip_slope` (1).
     #[inline(always)]
-    pub fn loads<V: Lanes>(&self, token: V::Token, tension: [f64; 2], pass: &mut GroundRunPass) -> [f64; 2] {
+    pub fn loads<V: Lanes>(
+        &self,
+        token: V::Token,
+        tension: [f64; 2],
+        dip_slope: &[f64; MAX_WHEELS],
+        pass: &mut GroundRunPass,
+    ) {
         let half = V::splat(token, 0.5);
         for g in 0..self.count.div_ceil(LANES) {
             let at = g * LANES;
@@ -320,9 +374,12 @@ impl GroundRun {
             // wheel after it
             let per_height =
                 V::load(token, &pass.behind_per_height, at) + V::load(token, &pass.ahead_per_height, at + 1);
-            (-(t * per_height)).store(&mut pass.lift, at);
+            let per_travel =
+                V::load(token, &pass.behind_per_travel, at) + V::load(token, &pass.ahead_per_travel, at + 1);
+            let lift = -(t * per_height);
+            lift.store(&mut pass.lift, at);
+            (lift * V::load(token, dip_slope, at) - t * per_travel).store(&mut pass.push, at);
         }
-        [0, 1].map(|k| -tension[k] * pass.per_travel[k])
     }
 }
 
@@ -332,44 +389,48 @@ mod tests {
     use numerics::lanes::F64x4;
     use terrain::{RollingEnvelope, TrackProfile};
 
-    /// The lanes' inputs for `ends` (no shoe-joint dip).
+    /// The lanes' inputs for `ends`.
     struct LaneInputs {
-        fields: [[f64; MAX_WHEELS]; 5],
+        fields: [[f64; MAX_WHEELS]; 3],
         dip: [[f64; MAX_WHEELS]; 2],
     }
 
     impl LaneInputs {
         fn of(ends: &[SpanEnd]) -> Self {
-            let mut fields = [[0.0; MAX_WHEELS]; 5];
+            let (mut fields, mut dip) = ([[0.0; MAX_WHEELS]; 3], [[0.0; MAX_WHEELS]; 2]);
             for (i, e) in ends.iter().enumerate() {
-                for (field, value) in fields.iter_mut().zip([e.s, e.z, e.vz, e.ground, e.ground_slope]) {
-                    field[i] = value;
-                }
+                [fields[0][i], fields[1][i], fields[2][i]] = [e.s, e.z, e.vz];
+                [dip[0][i], dip[1][i]] = [e.dip, e.dip_slope];
             }
-            LaneInputs { fields, dip: [[0.0; MAX_WHEELS]; 2] }
+            LaneInputs { fields, dip }
         }
 
         fn wheels(&self) -> Wheels<'_> {
-            let [s, z, vz, ground, slope] = &self.fields;
-            Wheels { s, z, vz, ground: (ground, slope), dip: &self.dip }
+            let [s, z, vz] = &self.fields;
+            Wheels { s, z, vz, dip: &self.dip }
         }
     }
 
     /// A pass over `ends` on the portable lanes.
-    fn on_lanes(run: &GroundRun, ends: &[SpanEnd], v: f64, tension: [f64; 2]) -> (GroundRunPass, [f64; 2]) {
+    fn on_lanes(run: &GroundRun, ends: &[SpanEnd], v: f64, tension: [f64; 2]) -> GroundRunPass {
         let inputs = LaneInputs::of(ends);
         let mut pass = GroundRunPass::default();
         run.pass::<F64x4>((), &inputs.wheels(), v, &mut pass);
-        let along = run.loads::<F64x4>((), tension, &mut pass);
-        (pass, along)
+        run.loads::<F64x4>((), tension, &inputs.dip[1], &mut pass);
+        pass
+    }
+
+    fn at_rest(s: f64, z: f64) -> SpanEnd {
+        SpanEnd { s, z, vz: 0.0, dip: 0.0, dip_slope: 0.0 }
     }
 
     /// Two wheels 0.7 m apart on level ground with a 0.1 m triangular bump's top (a sample)
     /// 0.3 m ahead of the rear one; the belt under tension T bent over it. The string statics,
     /// worked out here from the three points alone: the vertical pulls on the wheels are
     /// T·sin α_a and T·sin α_b, α the bent spans' angles from the level chord, together the
-    /// bend's push T·(sin α_a + sin α_b); along the path T·(cos α_b − cos α_a); the loop longer by
-    /// the two sides of the triangle less its base.
+    /// bend's push T·(sin α_a + sin α_b); along the path T·(1 − cos α_a) forward on the wheel
+    /// ahead and T·(1 − cos α_b) back on the one behind; the loop longer by the two sides of the
+    /// triangle less its base.
     #[test]
     fn a_bump_between_two_wheels_lifts_them_by_the_tension_times_the_span_angles() {
         let ds = 0.01;
@@ -380,17 +441,17 @@ mod tests {
         let (shoe, pitch, radius) = (0.04, 0.16, 0.33);
         let pin = RollingEnvelope::new(&line, 0.5 * shoe);
         let other = RollingEnvelope::new(&TrackProfile::flat(0.0, 20.0), 0.5 * shoe);
-        let run = GroundRun::new(&[(0, radius, 0.7), (0, radius, 0.0)], [&pin, &other], shoe, pitch);
+        let run = GroundRun::new(&[(0, radius, 0.7), (0, radius, 0.0)], [&pin, &other], (shoe, pitch), 0.01);
         assert!(run.any());
-        // wheels pressed 5 mm into their pads on the level ground either side of the bump's base
-        let (s_rear, s_front) = (10.0, 10.7);
-        let end = |s: f64| SpanEnd { s, z: radius - 0.005, vz: 0.0, ground: 0.0, ground_slope: 0.0 };
-        let ends = [end(s_front), end(s_rear)];
+        // wheels pressed 5 mm into their pads on the level ground either side of the bump's base,
+        // their shoes with them
+        let (s_rear, s_front, pressed) = (10.0, 10.7, 0.005);
+        let ends = [at_rest(s_front, radius - pressed), at_rest(s_rear, radius - pressed)];
         let tension = 50e3;
-        let (pass, along) = on_lanes(&run, &ends, 0.0, [tension, 0.0]);
-        // the pins: half a shoe above the ground under each wheel, and at the peak half a shoe
-        // above the bump's top (the pin line's envelope round the top's corner)
-        let (rise, a, b) = (height, s_front - top, top - s_rear);
+        let pass = on_lanes(&run, &ends, 0.0, [tension, 0.0]);
+        // the pins: half a shoe above the shoe's underside under each wheel, and at the peak half
+        // a shoe above the bump's top (the pin line's envelope round the top's corner)
+        let (rise, a, b) = (height + pressed, s_front - top, top - s_rear);
         let (la, lb) = (a.hypot(rise), b.hypot(rise));
         let close = |x: f64, y: f64, what: &str| {
             assert!((x - y).abs() < 1e-9 * y.abs().max(1.0), "{what}: {x} against {y}")
@@ -398,12 +459,13 @@ mod tests {
         close(pass.stretch[0].0, la + lb - (a + b), "added length");
         close(pass.lift[0], tension * rise / la, "lift on the front wheel");
         close(pass.lift[1], tension * rise / lb, "lift on the rear wheel");
-        close(along[0], tension * (b / lb - a / la), "along the path");
+        close(pass.push[0], tension * (1.0 - a / la), "push on the front wheel");
+        close(pass.push[1], -tension * (1.0 - b / lb), "push on the rear wheel");
         assert_eq!(pass.stretch[1], (0.0, 0.0));
-        assert!(pass.lift[2..].iter().all(|&f| f == 0.0));
+        assert!(pass.lift[2..].iter().chain(&pass.push[2..]).all(|&f| f == 0.0));
         // the rate: moving forward at v shortens the front part and lengthens the rear one
         let v = 2.0;
-        let (pass, _) = on_lanes(&run, &ends, v, [tension, 0.0]);
+        let pass = on_lanes(&run, &ends, v, [tension, 0.0]);
         close(pass.stretch[0].1, v * (a / la - b / lb), "rate at speed");
     }
 
@@ -413,21 +475,80 @@ mod tests {
     fn on_level_ground_the_belt_meets_nothing_between_wheels() {
         let (shoe, pitch, radius) = (0.04, 0.16, 0.33);
         let flat = RollingEnvelope::new(&TrackProfile::flat(0.0, 20.0), 0.5 * shoe);
-        let run = GroundRun::new(&[(0, radius, 0.7), (0, radius, 0.0)], [&flat, &flat], shoe, pitch);
+        let run = GroundRun::new(&[(0, radius, 0.7), (0, radius, 0.0)], [&flat, &flat], (shoe, pitch), 0.01);
         let heights =
             [(radius - 0.01, radius - 0.01), (radius + 0.05, radius - 0.01), (radius + 0.02, radius + 0.03)];
         for (za, zb) in heights {
-            let end = |s: f64, z: f64| SpanEnd { s, z, vz: 0.0, ground: 0.0, ground_slope: 0.0 };
-            let (pass, along) = on_lanes(&run, &[end(5.7, za), end(5.0, zb)], 1.0, [1e5, 1e5]);
+            let pass = on_lanes(&run, &[at_rest(5.7, za), at_rest(5.0, zb)], 1.0, [1e5, 1e5]);
             assert_eq!(pass.stretch, [(0.0, 0.0); 2]);
-            assert_eq!(along, [0.0; 2]);
-            assert!(pass.lift.iter().all(|&f| f == 0.0));
+            assert!(pass.lift.iter().chain(&pass.push).all(|&f| f == 0.0));
         }
+    }
+
+    /// The loads are the gradient of the length the bends add: per wheel, −T times the change of
+    /// the loop's length with the wheel's height, and with its place along the path (its joint
+    /// dip, and the peak of the span behind it, moving with it), by central differences of the
+    /// added length on a rough line (each place three tenths of a sample past a table's sample,
+    /// further from the next than the differences reach).
+    #[test]
+    fn the_lift_and_the_push_are_the_gradient_of_the_added_length() {
+        let ds = 0.01;
+        let z = (0..2001)
+            .map(|k| {
+                let s = k as f64 * ds;
+                0.05 * (1.9 * s).sin() + 0.03 * (4.7 * s).cos()
+            })
+            .collect();
+        let line = TrackProfile::new(0.0, ds, z);
+        let (shoe, pitch, radius) = (0.06, 0.15, 0.37);
+        let pin = RollingEnvelope::new(&line, 0.5 * shoe);
+        let wheels: Vec<_> = (0..5).map(|j| (0, radius, 1.4 - 0.7 * j as f64)).collect();
+        let run = GroundRun::new(&wheels, [&pin, &pin], (shoe, pitch), 0.01);
+        let dip = |s: f64| (0.004 * (41.0 * s).sin(), 0.164 * (41.0 * s).cos());
+        let mut bent = 0;
+        for trial in 0..40 {
+            let hull_s = 3.005 + 0.37 * trial as f64;
+            let ends: Vec<SpanEnd> = wheels
+                .iter()
+                .enumerate()
+                .map(|(i, &(_, r, x))| {
+                    let s = (((hull_s + x) / ds).floor() + 0.3) * ds;
+                    let ground = pin.at(s).0 - 0.5 * shoe;
+                    let z = ground + r + 0.01 * ((trial * 7 + i * 3) as f64).sin();
+                    let (d, d_slope) = dip(s);
+                    SpanEnd { s, z, vz: 0.0, dip: d, dip_slope: d_slope }
+                })
+                .collect();
+            let tension = 8e4;
+            let pass = on_lanes(&run, &ends, 0.0, [tension, tension]);
+            let eps = 1e-7;
+            for i in 0..wheels.len() {
+                let moved = |dz: f64, ds: f64| {
+                    let mut e = ends.clone();
+                    e[i].z += dz;
+                    e[i].s += ds;
+                    (e[i].dip, e[i].dip_slope) = dip(e[i].s);
+                    run.stretch(&e)[0]
+                };
+                let per_height = (moved(eps, 0.0) - moved(-eps, 0.0)) / (2.0 * eps);
+                let per_travel = (moved(0.0, eps) - moved(0.0, -eps)) / (2.0 * eps);
+                let near = |x: f64, y: f64, what: &str| {
+                    assert!(
+                        (x - y).abs() < 1e-6 * tension,
+                        "trial {trial}, wheel {i}: {what}: {x} against {y}"
+                    )
+                };
+                near(pass.lift[i], -tension * per_height, "lift");
+                near(pass.push[i], -tension * per_travel, "push");
+                bent += usize::from(pass.lift[i] != 0.0);
+            }
+        }
+        assert!(bent > 40, "only {bent} wheels beside a bent span");
     }
 
     /// The lanes give the scalar law's lengths, rates, lifts and pushes, to rounding (the lanes
     /// sum in another order), over sides of 5 + 5 and 6 + 7 wheels on rough lines, the wheels
-    /// pressed into their pads and in the air, on the ground's slopes, at speed; and on every
+    /// pressed into their pads and in the air, dipping into shoe joints, at speed; and on every
     /// instruction set the same bits.
     #[test]
     fn lanes_agree_with_the_scalar_law() {
@@ -453,7 +574,7 @@ mod tests {
                     (side, radius, 2.0 - 0.68 * j as f64)
                 })
                 .collect();
-            let run = GroundRun::new(&wheels, [&pins[0], &pins[1]], shoe, pitch);
+            let run = GroundRun::new(&wheels, [&pins[0], &pins[1]], (shoe, pitch), 0.01);
             let mut bent_spans = 0;
             for trial in 0..60 {
                 let wobble = |i: usize, k: f64| ((trial * 31 + i * 17) as f64 * k).sin();
@@ -463,16 +584,17 @@ mod tests {
                     .enumerate()
                     .map(|(i, &(side, r, x))| {
                         let s = hull_s + x + 0.01 * wobble(i, 0.3);
-                        let (g, slope) = pins[side].at(s);
-                        let ground = g - 0.5 * shoe;
-                        // pressed up to 1 cm into the pad, or up to 2 cm in the air
+                        let ground = pins[side].at(s).0 - 0.5 * shoe;
+                        // pressed up to 1 cm into the pad, or up to 2 cm in the air, dipping
+                        // into a shoe joint by up to 3 mm
                         let z = ground + r + 0.015 * wobble(i, 1.9) - 0.005;
-                        SpanEnd { s, z, vz: 0.3 * wobble(i, 0.7), ground, ground_slope: slope }
+                        let (dip, dip_slope) = (0.0015 * (1.0 + wobble(i, 2.3)), 0.06 * wobble(i, 1.3));
+                        SpanEnd { s, z, vz: 0.3 * wobble(i, 0.7), dip, dip_slope }
                     })
                     .collect();
                 let (v, tension) = (4.0, [1.2e5, 0.9e5]);
-                let (stretch, per_height, per_travel) = run.bends(&ends, v);
-                let (pass, along) = on_lanes(&run, &ends, v, tension);
+                let bends = run.bends(&ends, v);
+                let pass = on_lanes(&run, &ends, v, tension);
                 let close = |x: f64, y: f64, what: &str| {
                     assert!(
                         (x - y).abs() <= 1e-12 * y.abs().max(1.0),
@@ -480,13 +602,14 @@ mod tests {
                     )
                 };
                 for k in 0..2 {
-                    close(pass.stretch[k].0, stretch[k].0, "added length");
-                    close(pass.stretch[k].1, stretch[k].1, "its rate");
-                    close(along[k], -tension[k] * per_travel[k], "push along the path");
+                    close(pass.stretch[k].0, bends.stretch[k].0, "added length");
+                    close(pass.stretch[k].1, bends.stretch[k].1, "its rate");
                 }
                 for i in 0..nl + nr {
-                    close(pass.lift[i], -tension[wheels[i].0] * per_height[i], "lift");
-                    bent_spans += usize::from(per_height[i] != 0.0);
+                    let t = tension[wheels[i].0];
+                    close(pass.lift[i], -t * bends.per_height[i], "lift");
+                    close(pass.push[i], -t * bends.per_travel[i], "push along the path");
+                    bent_spans += usize::from(bends.per_height[i] != 0.0);
                 }
                 #[cfg(target_arch = "x86_64")]
                 {
@@ -495,12 +618,12 @@ mod tests {
                     let wheels = inputs.wheels();
                     let mut sse = GroundRunPass::default();
                     run.pass::<Sse2x2>((), &wheels, v, &mut sse);
-                    let sse_along = run.loads::<Sse2x2>((), tension, &mut sse);
-                    assert_eq!((sse, sse_along), (pass, along));
+                    run.loads::<Sse2x2>((), tension, &inputs.dip[1], &mut sse);
+                    assert_eq!(sse, pass);
                     if let Some(token) = Avx::detect() {
                         // SAFETY: the token shows the processor has AVX
                         let avx = unsafe { pass_avx(&run, token, &wheels, v, tension) };
-                        assert_eq!(avx, (pass, along));
+                        assert_eq!(avx, pass);
                     }
                     #[target_feature(enable = "avx")]
                     unsafe fn pass_avx(
@@ -509,11 +632,11 @@ mod tests {
                         wheels: &Wheels,
                         v: f64,
                         tension: [f64; 2],
-                    ) -> (GroundRunPass, [f64; 2]) {
+                    ) -> GroundRunPass {
                         let mut pass = GroundRunPass::default();
                         run.pass::<Avx4>(token, wheels, v, &mut pass);
-                        let along = run.loads::<Avx4>(token, tension, &mut pass);
-                        (pass, along)
+                        run.loads::<Avx4>(token, tension, &wheels.dip[1], &mut pass);
+                        pass
                     }
                 }
             }

@@ -504,9 +504,9 @@ impl RoadWheels {
     }
 
     /// Pad forces on the ground `(z_ground, slope)` under each wheel, the wheels' vertical
-    /// accelerations (each held by the larger of its pad's push and the belt's `lift` on its shoe
-    /// from the ground between the wheels, N; the ground beneath it carrying the difference), and
-    /// the lane sums of suspension and contact forces.
+    /// accelerations (each held by its pad's push and the belt's `lift` on its shoe from the
+    /// ground between the wheels, N), and the lane sums of suspension and contact forces (with the
+    /// belt's `push` along the path on each wheel's centre, N).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn contact_pass<V: Lanes>(
@@ -520,7 +520,7 @@ impl RoadWheels {
         ground_slope: &[f64; MAX_WHEELS],
         arms: &Arms,
         arm: &ArmPass,
-        lift: &[f64; MAX_WHEELS],
+        (lift, push): (&[f64; MAX_WHEELS], &[f64; MAX_WHEELS]),
         wheel_az: &mut [f64; MAX_WHEELS],
         ground_force: &mut [f64; MAX_WHEELS],
     ) -> LaneSums<V> {
@@ -541,26 +541,25 @@ impl RoadWheels {
             let pushing = (penetration * pad.pad_stiffness + rate * pad.pad_damping).max(zero);
             let presence = ld(&self.presence);
             let fc = penetration.le(zero).select(zero, pushing) * presence;
-            // the pad's push along the path, −σN, also works through the wheel's swing on its arc:
-            // the arm torque −σN·∂(along)/∂θ, with ∂c/∂θ = ℓ(sin θ, 0, −cos θ) in the hull frame
+            // the pad's push along the path, −σN, and the belt's also work through the wheel's
+            // swing on its arc: the arm torque F·∂(along)/∂θ, with ∂c/∂θ = ℓ(sin θ, 0, −cos θ) in
+            // the hull frame
             let swing = ld(&self.arm_length) * (ld(&arms.sin) * x_along - ld(&arms.cos) * z_along);
-            let on_wheel = ld(&arm.on_wheel) - sigma * fc * swing * ld(&arm.dtheta_dz);
+            let push = ld(push);
+            let on_wheel = ld(&arm.on_wheel) + (push - sigma * fc) * swing * ld(&arm.dtheta_dz);
             sums.hull_force_z -= on_wheel;
             sums.hull_moment_x -= y * on_wheel;
             sums.hull_moment_y += x * on_wheel;
             // gravity only where there is a wheel, so a padding lane stays at rest
             let gravity = presence * GRAVITY;
-            // the wheel stands on its shoe, which the ground holds up until the belt's lift on it
-            // exceeds the pad's push and takes it off the ground (the shoe has no mass): the wheel
-            // is held by the larger, and the ground beneath it carries what the belt does not
-            let lift = ld(lift);
-            let support = fc.max(lift);
-            let fc = (fc - lift).max(zero);
-            ((support + on_wheel) * ld(&self.inv_unsprung_mass) - gravity).store(wheel_az, at);
+            // the shoe under the wheel rides on it, the pad beneath: the belt's lift on the shoe
+            // lifts the wheel, and unloads the pad as the wheel rises
+            ((fc + ld(lift) + on_wheel) * ld(&self.inv_unsprung_mass) - gravity).store(wheel_az, at);
             fc.store(ground_force, at);
             // at the contact point relative to the COM; a wheel in the air adds exact zeros
             let centre_z = wz - hull.z;
             sums.contacts.add(fc, sigma, [x, y, centre_z - radius], centre_z);
+            sums.contacts.push_along(push, [x, y, centre_z]);
         }
         sums
     }
@@ -671,7 +670,7 @@ mod tests {
             &ground_slope,
             &Arms { theta: [0.0; MAX_WHEELS], cos: [1.0; MAX_WHEELS], sin: [0.0; MAX_WHEELS] },
             &arm,
-            &[0.0; MAX_WHEELS],
+            (&[0.0; MAX_WHEELS], &[0.0; MAX_WHEELS]),
             &mut wheel_az,
             &mut ground_force,
         );

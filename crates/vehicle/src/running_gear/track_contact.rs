@@ -194,12 +194,24 @@ impl<T: Lane> ContactSums<T> {
             self.slope_load_point[k] += p * slope_load;
         }
     }
+
+    /// Adds a push `push` (N) along the path on a wheel whose centre is at `centre` (m, relative
+    /// to the COM, world axes), the gradient of an energy read on the wheel's track line where its
+    /// centre is, as the pad's −σN (the belt's, bent over the ground between the wheels).
+    #[inline(always)]
+    pub fn push_along(&mut self, push: T, centre: [T; 3]) {
+        self.slope_load = self.slope_load - push;
+        for (k, p) in centre.into_iter().enumerate() {
+            self.slope_load_point[k] = self.slope_load_point[k] - p * push;
+        }
+    }
 }
 
 impl ContactSums<f64> {
     /// Force and moment (about the COM) of traction `traction` and side force `side` (N),
-    /// shared in proportion to the normal loads, and of the slope terms, on a hull heading
-    /// `(ex, ey)` pitched to `pitch_tangent` (tan θ, positive nose down).
+    /// shared in proportion to the normal loads (none without a load), and of the slope terms and
+    /// pushes along the path, on a hull heading `(ex, ey)` pitched to `pitch_tangent` (tan θ,
+    /// positive nose down).
     #[inline]
     pub fn tangential(
         &self,
@@ -210,7 +222,8 @@ impl ContactSums<f64> {
     ) -> (Vector3<f64>, Vector3<f64>) {
         // the cross products with h = (ex, ey, 0) and l = (−ey, ex, 0) written out: their zero
         // components cost nothing
-        let per_load = 1.0 / self.normal;
+        // no load, no traction or side force: the pushes along the path alone
+        let per_load = if self.normal > 0.0 { 1.0 / self.normal } else { 0.0 };
         let k = traction * per_load;
         let side_per_load = side * per_load;
         let along = k * self.traction_weight - self.slope_load;
@@ -239,36 +252,39 @@ mod tests {
     /// The sums carry exactly the per-contact forces their definition gives: traction T·n_k/N
     /// along the track (ex, ey, σ_k)/√(1 + σ_k²) and side force S·n_k/N along the lateral at the
     /// contact point, and −σ_k·n_k along the heading at the wheel's centre (0.3 m above it here),
-    /// less that one's moment about the yaw's axis (tan θ·h + ẑ).
+    /// with a push P_k along the heading there too (the belt's, even on a wheel in the air), less
+    /// their moment about the yaw's axis (tan θ·h + ẑ).
     #[test]
     fn contact_sums_give_the_per_contact_forces() {
         let contacts = [
-            (3.0e4, 0.1, Vector3::new(2.0, 1.2, -1.1)),
-            (5.0e4, -0.2, Vector3::new(-1.5, 1.2, -1.0)),
-            (1.0e4, 0.0, Vector3::new(0.5, -1.2, -1.2)),
-            (0.0, 0.3, Vector3::new(-2.5, -1.2, -0.9)),
+            (3.0e4, 0.1, Vector3::new(2.0, 1.2, -1.1), 2.0e3),
+            (5.0e4, -0.2, Vector3::new(-1.5, 1.2, -1.0), -4.0e3),
+            (1.0e4, 0.0, Vector3::new(0.5, -1.2, -1.2), 0.0),
+            (0.0, 0.3, Vector3::new(-2.5, -1.2, -0.9), 7.0e3),
         ];
         let (ex, ey) = (0.8, 0.6);
         let (traction, side) = (2.0e4, -5.0e3);
         let mut sums = ContactSums::default();
-        for &(n, sigma, p) in &contacts {
+        for &(n, sigma, p, push) in &contacts {
             sums.add(n, sigma, [p.x, p.y, p.z], p.z + 0.3);
+            sums.push_along(push, [p.x, p.y, p.z + 0.3]);
         }
         let pitch_tangent = 0.15;
         let (force, moment) = sums.tangential(traction, side, (ex, ey), pitch_tangent);
         let total: f64 = contacts.iter().map(|c| c.0).sum();
         let (mut force_ref, mut moment_ref) = (Vector3::zeros(), Vector3::zeros());
-        for &(n, sigma, p) in &contacts {
+        for &(n, sigma, p, push) in &contacts {
             let along_track = Vector3::new(ex, ey, sigma) / (1.0 + sigma * sigma).sqrt();
             let at_ground =
                 along_track * (traction * n / total) + Vector3::new(-ey, ex, 0.0) * (side * n / total);
-            let at_centre = -Vector3::new(ex, ey, 0.0) * (sigma * n);
+            let at_centre = Vector3::new(ex, ey, 0.0) * (push - sigma * n);
             let centre = p + Vector3::new(0.0, 0.0, 0.3);
             // less its moment about the yaw's axis: the lines turn with the heading
             let lateral = centre.dot(&Vector3::new(-ey, ex, 0.0));
             let yaw_axis = Vector3::new(pitch_tangent * ex, pitch_tangent * ey, 1.0);
             force_ref += at_ground + at_centre;
-            moment_ref += p.cross(&at_ground) + centre.cross(&at_centre) - yaw_axis * (sigma * n * lateral);
+            moment_ref +=
+                p.cross(&at_ground) + centre.cross(&at_centre) + yaw_axis * ((push - sigma * n) * lateral);
         }
         assert!((force - force_ref).norm() < 1e-9 * force_ref.norm(), "{force} vs {force_ref}");
         assert!((moment - moment_ref).norm() < 1e-9 * moment_ref.norm(), "{moment} vs {moment_ref}");

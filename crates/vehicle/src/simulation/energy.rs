@@ -20,7 +20,7 @@ impl Model {
             + 0.5 * st.omega.dot(&(self.inertia * st.omega))
             + self.hull_mass * GRAVITY * st.pos.z;
         let (ex, ey) = heading(&r);
-        let mut ends = [SpanEnd { s: 0.0, z: 0.0, vz: 0.0, ground: 0.0, ground_slope: 0.0 }; MAX_WHEELS];
+        let mut ends = [SpanEnd { s: 0.0, z: 0.0, vz: 0.0, dip: 0.0, dip_slope: 0.0 }; MAX_WHEELS];
         for (i, w) in self.wheels.iter().enumerate() {
             let sp = &w.station;
             let m = w.unsprung_mass;
@@ -29,10 +29,9 @@ impl Model {
             let l = sp.arm_length;
             let rw = r * Vector3::new(w.pivot.x - l * arms.cos[i], w.pivot.y, w.pivot.z - l * arms.sin[i]);
             let s = st.s + rw.x * ex + rw.y * ey;
-            let (zg, slope) = self.wheel_ground(i, s);
+            let zg = self.wheel_ground(i, s).0;
             let (dip, dip_slope) = self.road_wheels.joint_dip_of(i, s);
-            let (ground, ground_slope) = (zg + dip, slope + dip_slope);
-            ends[i] = SpanEnd { s, z: st.wheel_z[i], vz: st.wheel_vz[i], ground, ground_slope };
+            ends[i] = SpanEnd { s, z: st.wheel_z[i], vz: st.wheel_vz[i], dip, dip_slope };
             let pen = w.rolling_radius - (st.wheel_z[i] - zg);
             if pen > 0.0 {
                 e += 0.5 * self.track.pad_stiffness * pen * pen;
@@ -113,10 +112,10 @@ mod tests {
     /// yaw moment of the slope loads, which no energy accounts for when the track lines turn with
     /// the heading, averaged 176 W here (2.6 kW at worst) on the `mbt`, and the top runs'
     /// displaced mass carried without its lever 0.9 W (24 W) on the `m113`. The ground run's bend
-    /// over the ground between the wheels is switched off here: its shoes' heights are taken on the
-    /// ground or under their wheels rather than solved for, and its push along the path is taken
-    /// at the centre of mass, so it is not the gradient of the energy it stores (with it on, 2.2 kW
-    /// averaged on the `mbt`; `running_gear/ground_run.rs`).
+    /// over the half-rounds between the wheels is in play (`running_gear/ground_run.rs`): its
+    /// shoes held to the ground beneath the pads, a wheel lifted by the belt only as far as its
+    /// pad lets go, and its push along the path taken at the centre of mass, gave 2.2 kW averaged
+    /// on the `mbt`.
     #[test]
     fn the_energy_does_not_change_along_the_equations_of_motion() {
         for preset in [presets::mbt(), presets::m113()] {
@@ -132,7 +131,7 @@ mod tests {
         }
         let dt = 1e-4;
         let name = v.name.clone();
-        let settings = StepSettings { ground_run_contact: false, ..StepSettings::new(dt) };
+        let settings = StepSettings::new(dt);
         let mut sim = Simulation::with_settings(
             v,
             course.build().unwrap(),

@@ -86,13 +86,7 @@ impl Model {
         }
         let mut extra = *top_run_stretch;
         if let Some(run) = &self.ground_run {
-            let wheels = Wheels {
-                s: &pass.s_wheel,
-                z: &st.wheel_z,
-                vz: &st.wheel_vz,
-                ground: (&out.ground_z, &out.ground_slope),
-                dip: &out.ground_dip,
-            };
+            let wheels = Wheels { s: &pass.s_wheel, z: &st.wheel_z, vz: &st.wheel_vz, dip: &out.ground_dip };
             run.pass::<V>(token, &wheels, hull.v_fwd, &mut out.ground_run);
             for (e, bent) in extra.iter_mut().zip(out.ground_run.stretch) {
                 *e = (e.0 + bent.0, e.1 + bent.1);
@@ -102,11 +96,8 @@ impl Model {
         // belt's square roots and divisions run
         out.belt = self.belts.load::<V>(token, arms, pass, &sags, hull.v_fwd, &extra, &mut out.belt_pass);
         if let Some(run) = &self.ground_run {
-            let along =
-                run.loads::<V>(token, [out.belt[0].tension, out.belt[1].tension], &mut out.ground_run);
-            for (belt, push) in out.belt.iter_mut().zip(along) {
-                belt.along_path += push;
-            }
+            let tension = [out.belt[0].tension, out.belt[1].tension];
+            run.loads::<V>(token, tension, &out.ground_dip[1], &mut out.ground_run);
         }
         rw.contact_pass::<V>(
             token,
@@ -118,7 +109,7 @@ impl Model {
             &out.ground_slope,
             arms,
             &out.wheel_pass,
-            &out.ground_run.lift,
+            (&out.ground_run.lift, &out.ground_run.push),
             &mut out.wheel_az,
             &mut out.ground_force,
         )
@@ -200,7 +191,9 @@ impl Model {
             // the ground's push up on the belt where it bends over it
             ground.z += out.ground_run.lift[..self.n()].iter().sum::<f64>();
         }
-        if normal_sum > 0.0 {
+        // the belt's pushes along the path where it bends over the ground can act with no wheel
+        // on it
+        if normal_sum > 0.0 || self.ground_run.is_some() {
             let (f, m) = contacts.tangential(traction, side, (ex, ey), pitch_tangent);
             force += f;
             moment += m;

@@ -444,7 +444,12 @@ impl Model {
                 .iter()
                 .map(|w| (usize::from(!w.left), w.rolling_radius, w.static_centre().x))
                 .collect();
-            GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], track.shoe_thickness, track.shoe_pitch)
+            // a peak counts in full from as far above the ground's chord as a pad gives under a
+            // road wheel's share of the weight: nearer, how the pads give decides whether the
+            // belt meets it at all
+            let pad_give = vehicle.total_mass() * GRAVITY / wheels.len() as f64 / track.pad_stiffness;
+            let shoes = (track.shoe_thickness, track.shoe_pitch);
+            GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], shoes, pad_give)
         });
         let ground_run = ground_run.filter(GroundRun::any);
         // room for shots fired at run time, so firing does not allocate

@@ -55,7 +55,8 @@ pub struct WheelSample {
     /// positive holding the hull up.
     pub force: f64,
     /// N, vertical force of the ground on the wheel through the pad and the shoe beneath it (0 in
-    /// lift-off; what the belt bent over the ground beside it does not carry, see `belt_lift`).
+    /// lift-off); the belt bent over the ground beside it lifts the wheel on top of it
+    /// (`belt_lift`).
     pub ground_force: f64,
     /// Whether the wheel presses on the ground.
     pub in_contact: bool,
