@@ -13,16 +13,19 @@
 //! P(s) = argmax over s + m ≤ u ≤ s + d − m of r(s, u)
 //! ```
 //!
-//! with d the span's length, m the margin next to either end held by the wheel there (half a
-//! shoe: the shoe under a wheel is one rigid link) and F rising smoothly (3t² − 2t³) from 0 at m to
-//! 1 at 2m, so that a point reaching the margin has faded out before it leaves. The line is the shoes' pin line on the ground
-//! (the ground's rolling envelope for half a shoe's thickness), so a string lying on level ground
-//! touches it everywhere and stands above nothing. Where nothing stands above the chord the entry
-//! is empty (its height −∞), so one comparison rejects it; each entry keeps its faded rise r. Between two samples the peak moves
-//! on the straight line from one sample's to the next one's (on the pin line itself where the two
-//! are neighbouring samples of it), so that the bend over it changes with the span's place without
-//! a step, and the look-up gives the rate at which it moves; next to an empty entry there is no
-//! peak. The stepping code then takes the string's bend over P with the span's actual ends.
+//! with d the span's length, m the margin next to either end held by the wheel there (half a shoe:
+//! the shoe under a wheel is one rigid link) and F rising smoothly (3t² − 2t³) from 0 at m to 1 at
+//! 2m, so that a point reaching the margin has faded out before it leaves. The line is the shoes'
+//! pin line on the ground (the ground's rolling envelope for half a shoe's thickness), so a string
+//! lying on level ground touches it everywhere and stands above nothing. Where nothing stands above
+//! the chord the entry is empty (its height −∞), so one comparison rejects it; each entry keeps its
+//! faded rise r. Between two samples the peak moves on the straight line from one sample's to the
+//! next one's (on the pin line itself where the two are neighbouring samples of it), so that the
+//! bend over it changes with the span's place without a step, and the look-up gives the rate at
+//! which it moves; next to an empty entry the other's peak stands still while its rise goes to 0 at
+//! the empty one, and the line's first and last samples are empty (off the line there is nothing),
+//! so the rise never steps. The stepping code then takes the string's bend over P with the span's
+//! actual ends.
 //!
 //! One point stands for the whole ground under the span: over two bumps between the same wheels
 //! the string's length and pull are those over the higher one alone.
@@ -98,6 +101,16 @@ impl SpanPeaks {
                 best
             })
             .collect();
+        // off the line there is no peak, so none at its first and last samples either: a span
+        // coming onto the line fades its peak in
+        let mut peaks = peaks;
+        let empty = |s: f64| (s, f64::NEG_INFINITY, 0.0);
+        if let Some(first) = peaks.first_mut() {
+            *first = empty(s0);
+        }
+        if let Some(last) = peaks.last_mut() {
+            *last = empty(s0 + (nodes - 1) as f64 * ds);
+        }
         // next to a sample without a peak, the other's stands still while its rise goes to 0 at
         // the empty one
         let intervals = peaks
@@ -239,5 +252,27 @@ mod tests {
             rising += usize::from(before > 0.0);
         }
         assert!(rising > 10, "a peak under only {rising} samples");
+    }
+
+    /// On a line falling away from its start ever more steeply (every chord from its first sample
+    /// has ground above it), a span coming onto the line finds its peak rising from nothing at the
+    /// line's first sample, not standing at its full height: from off the line onto it the rise
+    /// never steps.
+    #[test]
+    fn a_span_coming_onto_the_line_fades_its_peak_in() {
+        let ds = 0.05;
+        let cap = |s: f64| -0.5 * s * s;
+        let peaks = SpanPeaks::new(&line(cap, 20.0, ds), 0.7, 0.08);
+        let rises: Vec<f64> = (0..30_000).map(|k| peaks.at(-1.0 + k as f64 * 1e-4)[4]).collect();
+        assert_eq!(rises[0], 0.0);
+        let highest = rises.iter().cloned().fold(0.0, f64::max);
+        assert!(highest > 1e-4, "no peak under the cap: {highest}");
+        for (k, pair) in rises.windows(2).enumerate() {
+            assert!(
+                (pair[1] - pair[0]).abs() < 0.01 * highest,
+                "the rise steps at s = {}",
+                -1.0 + k as f64 * 1e-4
+            );
+        }
     }
 }

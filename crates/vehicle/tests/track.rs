@@ -140,20 +140,14 @@ fn beyond_first_order(errors: &[Vec<f64>], steps: &[f64]) -> Vec<f64> {
 }
 
 /// The energy's error (J) from its start every 10 ms of `seconds` at `speed` (m/s) over `ground`
-/// at the step `dt`, `watch` shown the simulation at the start and after every step. Without the
-/// ground run's bend over the ground between the wheels: its forces are the gradient of the energy
-/// it stores (`simulation::energy`'s test holds them to it with the bend on), but where the peak
-/// under a span passes from one bump to another between two samples of the ground it moves fast,
-/// and the short, steep pushes that gives leave a first-order step's error falling more slowly
-/// than this test asks (135, 72, 40, 24, 16 J from 0.2 ms to 12.5 µs on this road, a remainder
-/// beyond the first order of 8 J where this asks below 1.8; `running_gear/ground_run.rs`).
+/// at the step `dt`, `watch` shown the simulation at the start and after every step.
 fn energy_errors(
     v: &VehicleParams,
     ground: &terrain::Profile,
     (speed, seconds, dt): (f64, f64, f64),
     mut watch: impl FnMut(&Simulation),
 ) -> Vec<f64> {
-    let settings = StepSettings { ground_run_contact: false, ..StepSettings::new(dt) };
+    let settings = StepSettings::new(dt);
     let mut sim = Simulation::with_settings(
         v.clone(),
         ground.clone(),
@@ -177,9 +171,10 @@ fn energy_errors(
 }
 
 /// With every damper off and no grip (so no controller does work), the M113 coasting over a
-/// rough two-track road with its belt tensioned, its free top runs vibrating and the shoes'
-/// excitation on keeps its mechanical energy (kinetic, gravitational, torsion bars, stops, pads,
-/// the belt's V(L), the top runs' motion) up to the first-order integrator's error, which halves
+/// rough two-track road with its belt tensioned and bent over the ground between the wheels, its
+/// free top runs vibrating and the shoes' excitation on keeps its mechanical energy (kinetic,
+/// gravitational, torsion bars, stops, pads, the belt's V(L), the top runs' motion) up to the
+/// first-order integrator's error, which halves
 /// with the step: a force missing from the energy, or an energy missing from the forces, would
 /// not. Near a resonance of the undamped top runs (4 m/s passes the shoes at 26 Hz, beside the
 /// seventh string mode) the energy flowing into them leaves the integrator's first-order error
@@ -187,9 +182,11 @@ fn energy_errors(
 /// twice the error at half the step less the error at the step, at the same instants), what is
 /// left must fall faster than the step, halving after halving from 0.1 ms to 12.5 µs, until it
 /// is below 2e-5 of the kinetic energy, and be below that at the finest pair (an energy missing
-/// from the forces leaves a remainder that does not fall). Here it falls five to six times a
-/// halving, as a second-order remainder does: 1.2, 0.24 and 0.04 J. (The instantaneous check,
-/// dE/dt along the equations themselves, is `simulation::energy`'s test.)
+/// from the forces leaves a remainder that does not fall). Here it falls about three times a
+/// halving: 3.7, 1.3 and 0.41 J. (The instantaneous check, dE/dt along the equations themselves,
+/// is `simulation::energy`'s test.) A step in the energy is such a remainder: a span's peak that
+/// appeared at full height as its rear wheel came onto the course's first sample left 7.6 J
+/// (24, 11, 9.3 and 8.3 J from 0.2 ms to 12.5 µs), until the tables had no peak at a line's ends.
 #[test]
 fn energy_is_conserved_with_the_belt_and_the_shoes() {
     let v = presets::m113().without_dissipation();
