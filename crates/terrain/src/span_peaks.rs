@@ -50,6 +50,9 @@ pub struct SpanPeaks {
 }
 
 impl SpanPeaks {
+    /// An [`Self::interval`] entry without a peak (its height −∞).
+    pub const NONE: [f64; 6] = [0.0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0];
+
     /// The peaks of `line` (a pin line, on its own samples) under spans `span` long (m, positive)
     /// with `margin` (m, under half the span) held at each end.
     pub fn new(line: &RollingEnvelope, span: f64, margin: f64) -> Self {
@@ -151,13 +154,12 @@ impl SpanPeaks {
     /// (1, from 0 at the one before).
     #[inline(always)]
     pub fn interval(&self, s: f64) -> (&[f64; 6], f64) {
-        const NONE: [f64; 6] = [0.0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0];
         let x = (s - self.s0) * self.inv_ds;
         // through u32, whose saturating conversion is a clamp (NaN to 0)
         let k = x as u32 as usize;
         match self.intervals.get(k) {
             Some(entry) if x >= 0.0 => (entry, x - k as f64),
-            _ => (&NONE, 0.0),
+            _ => (&Self::NONE, 0.0),
         }
     }
 

@@ -184,9 +184,10 @@ fn energy_errors(
 /// is below 2e-5 of the kinetic energy, and be below that at the finest pair (an energy missing
 /// from the forces leaves a remainder that does not fall). Here it falls about three times a
 /// halving: 3.7, 1.3 and 0.41 J. (The instantaneous check, dE/dt along the equations themselves,
-/// is `simulation::energy`'s test.) A step in the energy is such a remainder: a span's peak that
-/// appeared at full height as its rear wheel came onto the course's first sample left 7.6 J
-/// (24, 11, 9.3 and 8.3 J from 0.2 ms to 12.5 µs), until the tables had no peak at a line's ends.
+/// is `simulation::energy`'s test.) A step in the energy is such a remainder: a span's peak
+/// appearing at full height as its rear wheel comes onto the course's first sample would leave
+/// 7.6 J here (24, 11, 9.3 and 8.3 J from 0.2 ms to 12.5 µs), which is why the peak tables have
+/// none at a line's ends.
 #[test]
 fn energy_is_conserved_with_the_belt_and_the_shoes() {
     let v = presets::m113().without_dissipation();

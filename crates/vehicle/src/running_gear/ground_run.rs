@@ -64,8 +64,6 @@ pub(crate) struct GroundRun {
     /// Per wheel, the index into `peaks` of the span arriving at it from the road wheel ahead on
     /// its track (the wheel is the span's rear end), if the span can meet the ground.
     span_behind: [Option<usize>; MAX_WHEELS],
-    /// Per lane, 1 where its wheel has such a span, else 0.
-    spanned: [f64; MAX_WHEELS],
     /// Per wheel, its side (0 left, 1 right); per lane, 1 for a wheel of the left (right) track.
     side: [usize; MAX_WHEELS],
     left: [f64; MAX_WHEELS],
@@ -176,7 +174,6 @@ impl GroundRun {
         let margin = 0.5 * shoe_pitch;
         let mut run = GroundRun {
             span_behind: [None; MAX_WHEELS],
-            spanned: [0.0; MAX_WHEELS],
             side: [0; MAX_WHEELS],
             left: [0.0; MAX_WHEELS],
             right: [0.0; MAX_WHEELS],
@@ -204,7 +201,6 @@ impl GroundRun {
             });
             run.span_behind[i] = Some(k);
             run.per_metre[i] = run.peaks[k].per_metre();
-            run.spanned[i] = 1.0;
         }
         run
     }
@@ -291,12 +287,12 @@ impl GroundRun {
             (ld(wheels.vz) + dip_slope * v_lanes).store(&mut out.anchor_vz, at + 1);
             ld(wheels.s).store(&mut out.s, at + 1);
         }
-        // the peaks gathered wheel by wheel, interpolated on the lanes as `SpanPeaks::at` does
-        const NONE: [f64; 6] = [0.0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0];
-        for i in 0..self.count {
+        // the peaks gathered wheel by wheel, interpolated on the lanes as `SpanPeaks::at` does; a
+        // lane without a span (a padding lane too) gets none, −∞ high
+        for i in 0..groups * LANES {
             let (entry, between) = match self.span_behind[i] {
                 Some(k) => self.peaks[k].interval(wheels.s[i]),
-                None => (&NONE, 0.0),
+                None => (&terrain::SpanPeaks::NONE, 0.0),
             };
             for (field, &value) in out.peak.iter_mut().zip(entry) {
                 field[i] = value;
@@ -319,7 +315,7 @@ impl GroundRun {
             let (ab_x, ab_z) = (sa - sb, za - zb);
             let chord = zb + ab_z * (u - sb) / ab_x;
             // a lane without a span, or a table entry without a peak (−∞ high), is masked off
-            let bent = ld(&self.spanned).ge(half).and(sb.lt(u)).and(u.lt(sa)).and(chord.lt(z));
+            let bent = sb.lt(u).and(u.lt(sa)).and(chord.lt(z));
             let (pa_x, pa_z) = (sa - u, za - z);
             let (pb_x, pb_z) = (sb - u, zb - z);
             let pa = (pa_x * pa_x + pa_z * pa_z).sqrt();

@@ -29,8 +29,7 @@ impl Model {
             let l = sp.arm_length;
             let rw = r * Vector3::new(w.pivot.x - l * arms.cos[i], w.pivot.y, w.pivot.z - l * arms.sin[i]);
             let s = st.s + rw.x * ex + rw.y * ey;
-            let zg = self.wheel_ground(i, s).0;
-            let (dip, dip_slope) = self.road_wheels.joint_dip_of(i, s);
+            let ((zg, _), (dip, dip_slope)) = self.wheel_ground_and_dip(i, s);
             ends[i] = SpanEnd { s, z: st.wheel_z[i], vz: st.wheel_vz[i], dip, dip_slope };
             let pen = w.rolling_radius - (st.wheel_z[i] - zg);
             if pen > 0.0 {
@@ -112,10 +111,10 @@ mod tests {
     /// yaw moment of the slope loads, which no energy accounts for when the track lines turn with
     /// the heading, averaged 176 W here (2.6 kW at worst) on the `mbt`, and the top runs'
     /// displaced mass carried without its lever 0.9 W (24 W) on the `m113`. The ground run's bend
-    /// over the half-rounds between the wheels is in play (`running_gear/ground_run.rs`): its
-    /// shoes held to the ground beneath the pads, a wheel lifted by the belt only as far as its
-    /// pad lets go, and its push along the path taken at the centre of mass, gave 2.2 kW averaged
-    /// on the `mbt`.
+    /// over the half-rounds between the wheels is in play (`running_gear/ground_run.rs`); its
+    /// shoes held on the ground under loaded wheels, a wheel lifted by the belt only as far as its
+    /// pad lets go, and its push along the path taken at the centre of mass would give 2.2 kW
+    /// averaged on the `mbt`.
     #[test]
     fn the_energy_does_not_change_along_the_equations_of_motion() {
         for preset in [presets::mbt(), presets::m113()] {

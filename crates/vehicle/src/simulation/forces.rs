@@ -80,8 +80,8 @@ impl Model {
             );
         } else {
             for (i, &s) in pass.s_wheel.iter().take(self.n()).enumerate() {
-                (out.ground_z[i], out.ground_slope[i]) = self.wheel_ground(i, s);
-                (out.ground_dip[0][i], out.ground_dip[1][i]) = self.road_wheels.joint_dip_of(i, s);
+                ((out.ground_z[i], out.ground_slope[i]), (out.ground_dip[0][i], out.ground_dip[1][i])) =
+                    self.wheel_ground_and_dip(i, s);
             }
         }
         let mut extra = *top_run_stretch;

@@ -535,10 +535,16 @@ impl Model {
     /// scalar look-up, the same operations as the lanes'.
     #[inline(never)]
     pub(super) fn wheel_ground(&self, i: usize, s: f64) -> (f64, f64) {
+        self.wheel_ground_and_dip(i, s).0
+    }
+
+    /// [`Self::wheel_ground`], and the shoe-joint dip in it and its slope (m, 1), which the ground
+    /// run's anchors rise by.
+    pub(super) fn wheel_ground_and_dip(&self, i: usize, s: f64) -> ((f64, f64), (f64, f64)) {
         let wc = &self.wheels[i];
         let (height, slope) = self.envelopes[wc.envelope].at(s);
         let (dip, dip_slope) = self.road_wheels.joint_dip_of(i, s);
-        (height - wc.rolling_radius - dip, slope - dip_slope)
+        ((height - wc.rolling_radius - dip, slope - dip_slope), (dip, dip_slope))
     }
 
     /// Arm angles from the state by the exact inverse of the arm geometry (trigonometric).
