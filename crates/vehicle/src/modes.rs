@@ -10,6 +10,14 @@
 //! modes too; free rigid-body motions (zero eigenvalues) are not reported. On flat ground the
 //! linear model does not depend on speed.
 //!
+//! The track is taken smooth (no shoe-joint dips, no polygon effect): the joints are an excitation
+//! at the shoe-passing frequency, not a stiffness. Linearised about wheels resting in them, the
+//! dips' flanks would hold the wheels along the path as a groove does, by an amount that depends
+//! on where each wheel happens to sit within a shoe's pitch (the `m113`'s pitch came out 0.76 or
+//! 0.95 Hz depending on it, the `mbt`'s 1.05 against 0.88); on the smooth track it is 0.88 Hz,
+//! beside the 0.91 Hz the `m113`'s pitch swings at in a run after a half-round (shoes and all,
+//! docs/scripts/chrono_m113/latest-table.md).
+//!
 //! Per complex pair λ = −n ± i·p: natural frequency |λ|/2π, damped frequency p/2π, damping ratio
 //! n/|λ|, decrement e^{−nT1/2} (successive extremes on opposite sides), logarithmic decrement
 //! n·T1 (T1 = 2π/p), as in the paper's underdamped case and ERRATA item 5. Real roots of the same
@@ -22,7 +30,7 @@ use serde::Serialize;
 use crate::error::VehicleError;
 use crate::hull::rotate_by_body_vector;
 use crate::manoeuvre::Manoeuvre;
-use crate::simulation::{Rates, Simulation};
+use crate::simulation::{Rates, Simulation, StepSettings};
 use crate::VehicleParams;
 
 /// The dominant motion of a mode.
@@ -98,7 +106,8 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     let mut quiet = vehicle.clone();
     quiet.engine = None;
     let terrain = terrain::Profile::flat(vehicle.track.gauge, 200.0);
-    let sim = Simulation::new(quiet, terrain, Manoeuvre::constant(speed_mps), Vec::new(), 1e-3)?;
+    let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
+    let sim = Simulation::with_settings(quiet, terrain, Manoeuvre::constant(speed_mps), Vec::new(), smooth)?;
     let a = jacobian(&sim);
     let n = sim.wheel_count();
     let model = sim.model();

@@ -97,7 +97,9 @@ fn a_wheels_path_distance_is_its_centres_place_along_the_track() {
         let ground = flat(&v);
         let sim = Simulation::new(v, ground, Manoeuvre::constant(0.0), Vec::new(), 1e-3).unwrap();
         let sample = sim.sample();
-        assert_eq!(sample.yaw, 0.0);
+        // the equilibrium turns the hull in roll and pitch only: its yaw is the rounding of the
+        // quaternion built from them, far below what moves a wheel by the 0.1 mm held below
+        assert!(sample.yaw.abs() < 1e-15, "{name}: yaw {} at rest", sample.yaw);
         let (cp, sp, cr, sr) = (sample.pitch.cos(), sample.pitch.sin(), sample.roll.cos(), sample.roll.sin());
         let per_side = stations.len();
         // pivot (x, z) on the drawing, arm length, and the centre's offset from the mass centre in

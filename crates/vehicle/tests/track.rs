@@ -293,10 +293,11 @@ fn the_seat_spectrum_has_the_shoe_passing_line() {
 }
 
 /// A 0.05 m step (closed form) across both tracks, `at` (m) along the course, which starts 20 m
-/// behind the start (so that the step can stand anywhere under the vehicle there).
-fn step_at(v: &VehicleParams, at: f64) -> terrain::Profile {
+/// before `at` is 20 m beyond `shift` (so that the step can stand anywhere under the vehicle there,
+/// sampled at the same places relative to the step whatever the shift).
+fn step_at(v: &VehicleParams, at: f64, shift: f64) -> terrain::Profile {
     let step = terrain::Feature::Step { height: 0.05 };
-    let (s0, ds) = (-20.0, 0.01);
+    let (s0, ds) = (-20.0 - shift, 0.01);
     let z = (0..6001).map(|k| step.elevation(s0 + k as f64 * ds - at)).collect();
     let line = terrain::TrackProfile::new(s0, ds, z).with_features(vec![(at, step)]);
     terrain::Profile { gauge: v.track.gauge, left: line.clone(), right: line }
@@ -306,11 +307,13 @@ fn step_at(v: &VehicleParams, at: f64) -> terrain::Profile {
 /// second and third road wheels, the hull settles to the pitch and height of the static
 /// equilibrium there: the equilibrium found by Newton's method on the force balance with the
 /// vehicle placed over the step where it stopped (what `Simulation::new` solves before any step is
-/// taken), not by stepping. Stopped and settled, the dampers, the inertia and the drive force drop
-/// out, so the two agree to 0.2 % of the pitch change and 0.5 mm in height (it comes out 1e-9 of it).
-/// Without the ground run's bend over the step's edge between the wheels, whose push along the
-/// path the drive force would hold, at the ground rather than where the belt pushes, which the
-/// equilibrium (no balance along the path) leaves out.
+/// taken), not by stepping. The belt bent over the step's edge pushes the hull along the path, and
+/// the drive holds it there, at the tracks' contacts (so its moment pitches the hull): the
+/// equilibrium balances that too (without it Newton's method finds no equilibrium here). Stopped
+/// and settled, the dampers and the inertia drop out, so the two agree to 0.2 % of the pitch
+/// change, 0.5 mm in height and 1 % of the holding force (they come out within 1e-5 of them). Both
+/// courses are sampled at the same places relative to the step: the belt's bend over a sharp edge
+/// reads the sampled ground, and an edge a third of a sample off moves its push by ~20 %.
 #[test]
 fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     let v = m113_without_engine();
@@ -321,14 +324,13 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     };
     // the edge midway between the second and third wheels, from the COM
     let edge = 0.5 * (wheel_x(1) + wheel_x(2));
-    let smooth =
-        StepSettings { shoe_excitation: false, ground_run_contact: false, ..StepSettings::new(1e-3) };
+    let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
     let (start, speed) = (6.0, 0.5);
     let crawl = Manoeuvre {
         speed: SpeedProfile::Points(vec![(0.0, speed), (start / speed, speed), (start / speed + 1.0, 0.0)]),
         ..Manoeuvre::constant(speed)
     };
-    // the m113's pitch is lightly damped (ζ ≈ 0.02 at 0.7 Hz: 1/e in 14 s)
+    // the m113's pitch is lightly damped (ζ ≈ 0.04 at 0.88 Hz: 1/e in 5 s)
     let settle = |ground: terrain::Profile| {
         let mut sim =
             Simulation::with_settings(v.clone(), ground, crawl.clone(), Vec::new(), smooth).unwrap();
@@ -339,18 +341,23 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     };
     // where it stops (the speed ramps down over 1 s), found on level ground: far enough from
     // both wheels that neither rolls against the step's edge, so no drive force holds it there
-    let stop = settle(step_at(&v, 1e3)).s;
-    let settled = settle(step_at(&v, stop + edge));
+    let stop = settle(step_at(&v, 1e3, 0.0)).s;
+    let settled = settle(step_at(&v, stop + edge, 0.0));
     assert!(settled.speed.abs() < 1e-4, "still moving at {} m/s", settled.speed);
-    assert!(settled.traction.abs() < 10.0, "held on the step by {} N", settled.traction);
 
-    let at_rest = |step: f64| {
-        Simulation::with_settings(v.clone(), step_at(&v, step), Manoeuvre::constant(0.0), Vec::new(), smooth)
-            .unwrap()
-            .sample()
+    let at_rest = |step: f64, shift: f64| {
+        Simulation::with_settings(
+            v.clone(),
+            step_at(&v, step, shift),
+            Manoeuvre::constant(0.0),
+            Vec::new(),
+            smooth,
+        )
+        .unwrap()
+        .sample()
     };
-    let placed = at_rest(stop + edge - settled.s);
-    let level = at_rest(30.0);
+    let placed = at_rest(stop + edge - settled.s, settled.s);
+    let level = at_rest(30.0, 0.0);
     let change = placed.pitch - level.pitch;
     assert!(change.abs() > 5e-3, "the step pitches the hull only {change} rad");
     assert!(
@@ -363,13 +370,47 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
         level.pitch
     );
     assert!((settled.hull_z - placed.hull_z).abs() < 5e-4, "{} vs {}", settled.hull_z, placed.hull_z);
+    assert!(placed.traction.abs() > 500.0, "the bent belt pushes the hull by only {} N", placed.traction);
+    assert!(
+        (settled.traction - placed.traction).abs() < 1e-2 * placed.traction.abs(),
+        "held on the step by {} N, the equilibrium by {} N",
+        settled.traction,
+        placed.traction
+    );
+}
+
+/// `modes` linearises about the smooth track: the shoe joints are an excitation, not a stiffness.
+/// Along the path nothing but the speed controller then holds the hull on flat ground, so the surge
+/// mode is the controller's own closed form, x'' = −k_v·x' − k_s·x: ω_n = √k_s and ζ = k_v/(2√k_s),
+/// for both presets. Wheels resting in the joints' dips would hold the hull along the path as a
+/// groove does and stiffen it (the `m113`'s surge came out at 0.18 or 0.24 Hz so, by where its wheels
+/// sat in them, not at 0.16 Hz).
+#[test]
+fn the_modes_take_the_track_smooth() {
+    use vehicle::simulation::{POSITION_GAIN, SPEED_GAIN};
+    let omega = POSITION_GAIN.sqrt();
+    let (f_n, zeta) = (omega / (2.0 * std::f64::consts::PI), SPEED_GAIN / (2.0 * omega));
+    for name in presets::NAMES {
+        let modes = modes::analyse(&presets::by_name(name).unwrap(), 0.0).unwrap();
+        let surge = modes.iter().find(|m| m.motion == modes::Motion::Surge).expect("a surge mode");
+        assert!(
+            (surge.natural_frequency_hz - f_n).abs() < 1e-3 * f_n,
+            "{name}: surge at {} Hz, the controller's {f_n} Hz",
+            surge.natural_frequency_hz
+        );
+        assert!(
+            (surge.damping_ratio - zeta).abs() < 1e-3,
+            "{name}: surge ζ {}, the controller's {zeta}",
+            surge.damping_ratio
+        );
+    }
 }
 
 /// `modes` lists the free top runs' string modes: each side's n-th at the taut string's
 /// f_n = n/(2L)·√(T/ρ), with L the run's length between the pin lines round the idler (its running
 /// surface plus half a shoe) and the sprocket (its pitch circle), worked out here from the drawing, T the belt's tension at rest and ρ a shoe's mass over its
 /// pitch, at the preset's damping ratio. The hull takes part in the first mode (its ends ride on
-/// the hull's bounce and roll, 2.1 and 1.7 Hz), which it shifts; from the second on (n > 1) the
+/// the hull's bounce and roll, 2.3 and 1.8 Hz), which it shifts; from the second on (n > 1) the
 /// run's ends carry its pull to the hull, tens of times heavier, and the string's frequencies hold.
 #[test]
 fn modes_list_the_top_runs_string_modes() {

@@ -119,25 +119,57 @@ impl Model {
         Ok(found)
     }
 
-    /// [`Self::equilibrium`] with the top runs hanging in the sag `sag`.
+    /// [`Self::equilibrium`] with the top runs hanging in the sag `sag`. At a standing start the
+    /// drive holds the vehicle where it was placed (on a step, a slope, its wheels in shoe joints),
+    /// where its grip can; moving off it does not: what pushes the hull along the path at s = 0
+    /// (the ground's slope under each wheel, the shoe joints, the belt bent over the ground)
+    /// changes within a few milliseconds' travel, and holding that instant's value would leave the
+    /// speed controller a lead to work off over its first seconds, as much a start transient as
+    /// the push it balanced.
     fn equilibrium_sagged(&self, sag: &[[f64; TOP_RUN_MAX_MODES]; 2]) -> Result<(State, Arms), VehicleError> {
+        let standing = self.drivetrain.manoeuvre.speed.at(0.0) == 0.0;
+        if standing {
+            if let Ok(held) = self.equilibrium_sagged_held(sag, true) {
+                return Ok(held);
+            }
+        }
+        self.equilibrium_sagged_held(sag, false)
+    }
+
+    /// [`Self::equilibrium_sagged`], with the drive holding the balance along the path (`held`)
+    /// or not.
+    fn equilibrium_sagged_held(
+        &self,
+        sag: &[[f64; TOP_RUN_MAX_MODES]; 2],
+        held: bool,
+    ) -> Result<(State, Arms), VehicleError> {
         if !self.road_wheels.has_joint_dips() {
-            return self.equilibrium_from(None, sag);
+            return self.equilibrium_from(None, sag, held);
         }
         let mut smooth = self.clone();
         smooth.road_wheels.drop_joint_dips();
-        let (start, arms) = smooth.equilibrium_from(None, sag)?;
-        Ok(self.equilibrium_from(Some(&start), sag).unwrap_or((start, arms)))
+        let (start, arms) = smooth.equilibrium_from(None, sag, held)?;
+        Ok(self.equilibrium_from(Some(&start), sag, held).unwrap_or((start, arms)))
     }
 
-    /// [`Self::equilibrium_sagged`] from the hull pose and wheel heights of `start`, or from the
-    /// ground's plane under the wheels.
+    /// [`Self::equilibrium_sagged_held`] from the hull pose and wheel heights of `start`, or from
+    /// the ground's plane under the wheels.
+    ///
+    /// Held, the drive's force balances what pushes the hull along the path (a slope, the belt
+    /// bent over an obstacle, the shoe joints under the wheels): its one more unknown is the lead
+    /// of the reference distance over the hull's, `s_ref − s`, at which the speed controller's
+    /// position term gives that force, at the tracks' contacts as any drive force, so its moment
+    /// about the pitch axis is in the balance too. The run starts with that lead (none, not
+    /// held).
     fn equilibrium_from(
         &self,
         start: Option<&State>,
         sag: &[[f64; TOP_RUN_MAX_MODES]; 2],
+        held: bool,
     ) -> Result<(State, Arms), VehicleError> {
         let n = self.n();
+        // the unknowns: hull height, roll, pitch, the wheels' heights and, held, the lead
+        let unknowns = 3 + n + usize::from(held);
         let v0 = self.drivetrain.manoeuvre.speed.at(0.0);
         // guess: hull on the least-squares plane through the ground under the nominal wheels
         let mut rows = Vec::with_capacity(n);
@@ -166,7 +198,7 @@ impl Model {
             .solve(&b, 1e-12)
             .map_err(|e| VehicleError::NoEquilibrium { reason: e.to_string() })?;
         let (roll0, pitch0) = (plane[2].atan(), -plane[1].atan());
-        let mut u = nalgebra::DVector::<f64>::zeros(3 + n);
+        let mut u = nalgebra::DVector::<f64>::zeros(unknowns);
         let mut z0 = 0.0;
         for i in 0..n {
             let radius = self.wheels[i].rolling_radius;
@@ -184,6 +216,9 @@ impl Model {
             for i in 0..n {
                 u[3 + i] = start.wheel_z[i];
             }
+            if held {
+                u[3 + n] = start.s_ref - start.s;
+            }
         }
         let build = |u: &nalgebra::DVector<f64>| {
             let mut st = State {
@@ -194,7 +229,7 @@ impl Model {
                 wheel_z: [0.0; MAX_WHEELS],
                 wheel_vz: [0.0; MAX_WHEELS],
                 s: 0.0,
-                s_ref: 0.0,
+                s_ref: if held { u[3 + n] } else { 0.0 },
                 v_cmd: v0,
                 top_q: *sag,
                 top_qd: [[0.0; TOP_RUN_MAX_MODES]; 2],
@@ -209,12 +244,16 @@ impl Model {
             let mut arms = self.exact_arms(&st);
             let mut rates = Rates::default();
             self.evaluate_with(0.0, 0.0, &st, &mut arms, &mut rates, false);
-            let mut f = nalgebra::DVector::<f64>::zeros(3 + n);
+            let mut f = nalgebra::DVector::<f64>::zeros(unknowns);
             f[0] = rates.accel.z;
             f[1] = rates.alpha.x;
             f[2] = rates.alpha.y;
             for i in 0..n {
                 f[3 + i] = rates.wheel_az[i];
+            }
+            if held {
+                // the hull's heading is the world's x at zero yaw
+                f[3 + n] = rates.accel.x;
             }
             f
         };
@@ -224,8 +263,8 @@ impl Model {
                 break;
             }
             let h = 1e-7;
-            let mut jac = nalgebra::DMatrix::<f64>::zeros(3 + n, 3 + n);
-            for j in 0..3 + n {
+            let mut jac = nalgebra::DMatrix::<f64>::zeros(unknowns, unknowns);
+            for j in 0..unknowns {
                 let mut up = u.clone();
                 up[j] += h;
                 let mut um = u.clone();
