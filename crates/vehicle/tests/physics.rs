@@ -84,6 +84,41 @@ fn presets_start_level_at_rest_and_the_seat_reads_gravity() {
     }
 }
 
+/// Placed at rest on a uniform 10 % grade, a vehicle is held there by its drive. The ground pushes
+/// each wheel along its normal (−σ, 1)/√(1 + σ²) and the drive along the slope (1, σ)/√(1 + σ²),
+/// so balancing the weight M·g takes a drive force of M·g·sin θ, tan θ = σ, whatever the loads on
+/// the single wheels: the static equilibrium's (the first sample's) drive force is that to 1e-9
+/// (it comes out 1e-13), and stepping from it the vehicle stays where it was placed (under 1 µm in
+/// 5 s; without the hold it would start with no drive force and roll back). On the smooth track:
+/// the shoe joints under the wheels push along the path too, which the drive also holds but which
+/// is not part of the closed form.
+#[test]
+fn a_vehicle_placed_on_a_grade_is_held_there_by_its_drive() {
+    let grade: f64 = 0.1;
+    for name in presets::NAMES {
+        let mut v = presets::by_name(name).unwrap();
+        v.engine = None;
+        let ground = common::profile(v.track.gauge, -50.0, 50.0, 0.05, |s| grade * s);
+        let weight = v.total_mass() * GRAVITY;
+        let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
+        let mut sim =
+            Simulation::with_settings(v, ground, Manoeuvre::constant(0.0), Vec::new(), smooth).unwrap();
+        let placed = sim.sample();
+        let holding = weight * grade.atan().sin();
+        assert!(
+            (placed.traction - holding).abs() < 1e-9 * holding,
+            "{name}: held by {} N, M·g·sin θ = {holding} N",
+            placed.traction
+        );
+        let mut moved: f64 = 0.0;
+        for _ in 0..5000 {
+            sim.step().unwrap();
+            moved = moved.max((sim.sample().s - placed.s).abs());
+        }
+        assert!(moved < 1e-6, "{name}: moved {moved} m from where it was placed");
+    }
+}
+
 /// A wheel's path distance is where its centre stands along its track line: at rest on level
 /// ground every wheel's centre, placed by its path distance and height and brought into hull axes
 /// by the hull's pose, lies an arm's length from its pivot on the drawing, all about one mass
