@@ -61,7 +61,8 @@ pub use settings::{Integrator, StepSettings, MAX_STEP, MIN_STEP};
 
 /// A ride simulation: a vehicle driving a manoeuvre over a terrain, stepped at a fixed `dt`.
 ///
-/// Starts in static equilibrium at s = 0 (moving at the speed profile's initial speed). Each
+/// Starts in static equilibrium at s = 0 (moving at the speed profile's initial speed; from rest,
+/// held along the path by the drive, so a vehicle placed on a slope or a step stays there). Each
 /// [`step`](Self::step) advances `dt`; [`sample`](Self::sample) and [`wheel`](Self::wheel) read the
 /// state after it. Memory is fixed at construction: stepping allocates nothing.
 #[derive(Debug, Clone)]
