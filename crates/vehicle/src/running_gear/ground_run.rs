@@ -38,8 +38,9 @@
 //! lane is the span arriving at its wheel from the one ahead, its anchors loaded from arrays stored
 //! one lane on, the peaks gathered wheel by wheel; every span is worked out and those not bent are
 //! masked off, with no branch (on a rough course almost every lane group has a bent span).
-//! [`GroundRun::bends`] states the law a span at a time, for the energy, and the lanes are held to
-//! it (`lanes_agree_with_the_scalar_law`).
+//! [`GroundRun::bends`] takes the law a span at a time, for the energy; both take one span's bend
+//! from the one generic statement of it, and the lanes' gathering and interpolation of the peaks
+//! are held to the scalar look-up (`lanes_agree_with_the_scalar_law`).
 //!
 //! **Continuity.** The peak is [`terrain::SpanPeaks`]'s between the samples either side of the
 //! rear wheel (moving with it), faded out next to either wheel, and the bend is faded in over a
@@ -53,7 +54,7 @@
 //! the air between them within a sample's travel), and the string's wrap round the peak's curve
 //! (it is bent at a point).
 
-use numerics::lanes::{LaneMask, Lanes, LANES};
+use numerics::lanes::{Lane, LaneMask, Lanes, LANES};
 use numerics::smooth_step::{smooth_step, smooth_step_lanes};
 
 use crate::params::MAX_WHEELS;
@@ -159,6 +160,60 @@ pub(crate) struct Wheels<'a> {
     pub dip: &'a [[f64; MAX_WHEELS]; 2],
 }
 
+/// One span's bend over its peak, on one value or on lanes: the one statement of the law that
+/// [`GroundRun::bends`] and [`GroundRun::pass`] both take.
+struct SpanBend<T> {
+    /// m, the chord from the rear anchor to the front one at the peak's place: the span is bent
+    /// where the peak stands above it, strictly between the wheels.
+    chord: T,
+    /// m and m/s, the faded length the bend adds, and its rate.
+    piece: T,
+    growth: T,
+    /// 1, the added length's change with the front anchor's place and height, and the rear's
+    /// (whose place the peak moves with).
+    ahead: (T, T),
+    behind: (T, T),
+}
+
+/// [`SpanBend`] of the span from the anchor `ahead` to the anchor `behind` (each: place along the
+/// path, height, vertical speed) over the peak `peak` (place and height, each with its change per
+/// metre of the rear end's travel), faded in by `w` (with its change `dw` per metre of the peak's
+/// rise and the rise's `d_rise` per metre of travel), the track moving along its path at `v`.
+#[inline(always)]
+fn span_bend<T: Lane>(
+    ahead: [T; 3],
+    behind: [T; 3],
+    peak: [T; 4],
+    (w, dw, d_rise): (T, T, T),
+    v: T,
+) -> SpanBend<T> {
+    let ([sa, za, va], [sb, zb, vb], [u, du, z, dz]) = (ahead, behind, peak);
+    let (ab_x, ab_z) = (sa - sb, za - zb);
+    let chord = zb + ab_z * (u - sb) / ab_x;
+    let (pa_x, pa_z) = (sa - u, za - z);
+    let (pb_x, pb_z) = (sb - u, zb - z);
+    let pa = (pa_x * pa_x + pa_z * pa_z).sqrt();
+    let pb = (pb_x * pb_x + pb_z * pb_z).sqrt();
+    let ab = (ab_x * ab_x + ab_z * ab_z).sqrt();
+    let (inv_pa, inv_pb, inv_ab) = (pa.recip(), pb.recip(), ab.recip());
+    let (ahat_x, ahat_z, bhat_x, bhat_z) = (pa_x * inv_pa, pa_z * inv_pa, pb_x * inv_pb, pb_z * inv_pb);
+    let (da_x, da_z) = (ahat_x - ab_x * inv_ab, ahat_z - ab_z * inv_ab);
+    // the peak moves with the rear end: ∂ΔL/∂P = −(â + b̂)
+    let peak_moving = (ahat_x + bhat_x) * du + (ahat_z + bhat_z) * dz;
+    let (db_x, db_z) = (bhat_x + ab_x * inv_ab - peak_moving, bhat_z + ab_z * inv_ab);
+    // faded in over a peak barely above the ground's chord, which the pads' give decides
+    let piece = pa + pb - ab;
+    let (da_x, da_z) = (w * da_x, w * da_z);
+    let (db_x, db_z) = (w * db_x + piece * dw * d_rise, w * db_z);
+    SpanBend {
+        chord,
+        piece: w * piece,
+        growth: (da_x + db_x) * v + da_z * va + db_z * vb,
+        ahead: (da_x, da_z),
+        behind: (db_x, db_z),
+    }
+}
+
 impl GroundRun {
     /// The spans between neighbouring road wheels `wheels` (each: its side, 0 left or 1 right, its
     /// rolling radius, and its hull-frame x at rest; each side's front to rear), over the pin lines
@@ -227,32 +282,16 @@ impl GroundRun {
             let [u, du, z, dz, rise, d_rise] = self.peaks[k].at(behind.s);
             let (zb, vb) = self.anchor(i, behind, v);
             let (za, va) = self.anchor(i - 1, ahead, v);
-            let chord = zb + (za - zb) * (u - behind.s) / (ahead.s - behind.s);
+            let (w, dw) = smooth_step(rise * self.inv_full_rise, self.inv_full_rise);
+            let bend = span_bend([ahead.s, za, va], [behind.s, zb, vb], [u, du, z, dz], (w, dw, d_rise), v);
             // a table entry without a peak is −∞ high: below every chord
-            if !(u > behind.s && u < ahead.s && chord < z) {
+            if !(u > behind.s && u < ahead.s && bend.chord < z) {
                 continue;
             }
-            let (pa_x, pa_z) = (ahead.s - u, za - z);
-            let (pb_x, pb_z) = (behind.s - u, zb - z);
-            let (ab_x, ab_z) = (ahead.s - behind.s, za - zb);
-            let pa = (pa_x * pa_x + pa_z * pa_z).sqrt();
-            let pb = (pb_x * pb_x + pb_z * pb_z).sqrt();
-            let ab = (ab_x * ab_x + ab_z * ab_z).sqrt();
-            let (inv_pa, inv_pb, inv_ab) = (1.0 / pa, 1.0 / pb, 1.0 / ab);
-            let (ahat_x, ahat_z, bhat_x, bhat_z) =
-                (pa_x * inv_pa, pa_z * inv_pa, pb_x * inv_pb, pb_z * inv_pb);
-            let (da_x, da_z) = (ahat_x - ab_x * inv_ab, ahat_z - ab_z * inv_ab);
-            // the peak moves with the rear end: ∂ΔL/∂P = −(â + b̂)
-            let peak_moving = (ahat_x + bhat_x) * du + (ahat_z + bhat_z) * dz;
-            let (db_x, db_z) = (bhat_x + ab_x * inv_ab - peak_moving, bhat_z + ab_z * inv_ab);
-            // faded in over a peak barely above the ground's chord, which the pads' give decides
-            let piece = pa + pb - ab;
-            let (w, dw) = smooth_step(rise * self.inv_full_rise, self.inv_full_rise);
-            let (da_x, da_z) = (w * da_x, w * da_z);
-            let (db_x, db_z) = (w * db_x + piece * dw * d_rise, w * db_z);
+            let ((da_x, da_z), (db_x, db_z)) = (bend.ahead, bend.behind);
             let side = self.side[i];
-            out.stretch[side].0 += w * piece;
-            out.stretch[side].1 += (da_x + db_x) * v + da_z * va + db_z * vb;
+            out.stretch[side].0 += bend.piece;
+            out.stretch[side].1 += bend.growth;
             // the anchor rides on its wheel: along the path it rises with the dip's slope
             out.per_height[i - 1] += da_z;
             out.per_height[i] += db_z;
@@ -312,32 +351,17 @@ impl GroundRun {
             let (u, du) = (field(0) + between * field(1), field(1) * per_metre);
             let (z, dz) = (field(2) + between * field(3), field(3) * per_metre);
             let (rise, d_rise) = (field(4) + between * field(5), field(5) * per_metre);
-            let (ab_x, ab_z) = (sa - sb, za - zb);
-            let chord = zb + ab_z * (u - sb) / ab_x;
-            // a lane without a span, or a table entry without a peak (−∞ high), is masked off
-            let bent = sb.lt(u).and(u.lt(sa)).and(chord.lt(z));
-            let (pa_x, pa_z) = (sa - u, za - z);
-            let (pb_x, pb_z) = (sb - u, zb - z);
-            let pa = (pa_x * pa_x + pa_z * pa_z).sqrt();
-            let pb = (pb_x * pb_x + pb_z * pb_z).sqrt();
-            let ab = (ab_x * ab_x + ab_z * ab_z).sqrt();
-            let (inv_pa, inv_pb, inv_ab) = (pa.recip(), pb.recip(), ab.recip());
-            let (ahat_x, ahat_z, bhat_x, bhat_z) =
-                (pa_x * inv_pa, pa_z * inv_pa, pb_x * inv_pb, pb_z * inv_pb);
-            let (da_x, da_z) = (ahat_x - ab_x * inv_ab, ahat_z - ab_z * inv_ab);
-            // the peak moves with the rear end: ∂ΔL/∂P = −(â + b̂)
-            let peak_moving = (ahat_x + bhat_x) * du + (ahat_z + bhat_z) * dz;
-            let (db_x, db_z) = (bhat_x + ab_x * inv_ab - peak_moving, bhat_z + ab_z * inv_ab);
-            let piece = pa + pb - ab;
             let (w, dw) = smooth_step_lanes(token, rise * inv_full_rise, inv_full_rise);
-            let (da_x, da_z) = (w * da_x, w * da_z);
-            let (db_x, db_z) = (w * db_x + piece * dw * d_rise, w * db_z);
+            let bend = span_bend([sa, za, va], [sb, zb, vb], [u, du, z, dz], (w, dw, d_rise), v_lanes);
+            // a lane without a span, or a table entry without a peak (−∞ high), is masked off
+            let bent = sb.lt(u).and(u.lt(sa)).and(bend.chord.lt(z));
+            let ((da_x, da_z), (db_x, db_z)) = (bend.ahead, bend.behind);
             bent.select(da_z, zero).store(&mut out.ahead_per_height, at);
             bent.select(db_z, zero).store(&mut out.behind_per_height, at);
             bent.select(da_x, zero).store(&mut out.ahead_per_travel, at);
             bent.select(db_x, zero).store(&mut out.behind_per_travel, at);
-            let piece = bent.select(w * piece, zero);
-            let growth = bent.select((da_x + db_x) * v_lanes + da_z * va + db_z * vb, zero);
+            let piece = bent.select(bend.piece, zero);
+            let growth = bent.select(bend.growth, zero);
             let (left, right) = (ld(&self.left).ge(half), ld(&self.right).ge(half));
             stretch[0] += left.select(piece, zero);
             stretch[1] += right.select(piece, zero);
