@@ -85,7 +85,7 @@ impl SpanPeaks {
                 }
             })
             .collect();
-        let peaks: Vec<(f64, f64, f64)> = (0..nodes)
+        let mut peaks: Vec<(f64, f64, f64)> = (0..nodes)
             .map(|k| {
                 let s = s0 + k as f64 * ds;
                 let (z_rear, z_front) = (height[k], line.at(s + span).0);
@@ -106,7 +106,6 @@ impl SpanPeaks {
             .collect();
         // off the line there is no peak, so none at its first and last samples either: a span
         // coming onto the line fades its peak in
-        let mut peaks = peaks;
         let empty = |s: f64| (s, f64::NEG_INFINITY, 0.0);
         if let Some(first) = peaks.first_mut() {
             *first = empty(s0);
@@ -124,7 +123,7 @@ impl SpanPeaks {
                     (false, false) => [u0, u1 - u0, z0, z1 - z0, r0, r1 - r0],
                     (false, true) => [u0, 0.0, z0, 0.0, r0, -r0],
                     (true, false) => [u1, 0.0, z1, 0.0, 0.0, r1],
-                    (true, true) => [u0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
+                    (true, true) => Self::NONE,
                 }
             })
             .collect();
