@@ -60,9 +60,10 @@ impl RollingEnvelope {
         let margin = (radius / ds).ceil() as usize + 1;
         let s0 = track.start() - margin as f64 * ds;
         let nodes = track.samples().len() + 2 * margin;
+        let pieces = Pieces::new(track, radius);
         let mut scratch = Vec::new();
         let values: Vec<(f64, f64)> =
-            (0..nodes).map(|k| ground.envelope(s0 + k as f64 * ds, radius, &mut scratch)).collect();
+            (0..nodes).map(|k| ground.envelope(s0 + k as f64 * ds, radius, &pieces, &mut scratch)).collect();
         let cells = values
             .windows(2)
             .map(|pair| {
@@ -149,7 +150,31 @@ impl RollingEnvelope {
 /// The centre height (m) and its slope (1) of a circle of `radius` resting on `track` above `s`,
 /// by the exact maximum (see the module docs): the reference the precomputed cells are built from.
 pub fn exact_centre_height(track: &TrackProfile, radius: f64, s: f64) -> (f64, f64) {
-    Ground::new(track).envelope(s, radius, &mut Vec::new())
+    Ground::new(track).envelope(s, radius, &Pieces::new(track, radius), &mut Vec::new())
+}
+
+/// Per pair of neighbouring samples of a line, the piece of ground between them: its slope m (1)
+/// and where a circle of one radius on it rests, mR/√(1 + m²) (m) ahead of the circle's centre;
+/// and the samples' places (m).
+struct Pieces {
+    x: Vec<f64>,
+    slope: Vec<f64>,
+    shift: Vec<f64>,
+}
+
+impl Pieces {
+    fn new(track: &TrackProfile, radius: f64) -> Self {
+        let (s0, ds) = (track.start(), track.spacing());
+        let x: Vec<f64> = (0..track.samples().len()).map(|k| s0 + k as f64 * ds).collect();
+        let slope: Vec<f64> = track
+            .samples()
+            .windows(2)
+            .zip(x.windows(2))
+            .map(|(z, x)| (z[1] - z[0]) / (x[1] - x[0]))
+            .collect();
+        let shift = slope.iter().map(|&m| m * radius / (1.0 + m * m).sqrt()).collect();
+        Pieces { x, slope, shift }
+    }
 }
 
 /// A track line as its base (linear between samples) plus its features in closed form.
@@ -217,9 +242,9 @@ impl<'a> Ground<'a> {
     }
 
     /// The envelope's height and slope above `s` for `radius`; `points` is scratch.
-    fn envelope(&self, s: f64, radius: f64, points: &mut Vec<f64>) -> (f64, f64) {
+    fn envelope(&self, s: f64, radius: f64, pieces: &Pieces, points: &mut Vec<f64>) -> (f64, f64) {
         if self.is_plain(s - radius, s + radius) {
-            self.plain_envelope(s, radius)
+            self.plain_envelope(s, radius, pieces)
         } else {
             self.general_envelope(s, radius, points)
         }
@@ -236,39 +261,58 @@ impl<'a> Ground<'a> {
     /// [`Self::general_envelope`] where [`Self::is_plain`] holds, straight from the samples: on
     /// each linear piece z_a + m(x − a) plus the circle is concave, so the piece's maximum is at
     /// the circle's slope −m, x = s + mR/√(1 + m²), clamped to the piece (which covers its ends),
-    /// and the envelope is the largest of the pieces'.
-    fn plain_envelope(&self, s: f64, radius: f64) -> (f64, f64) {
+    /// and the envelope is the largest of the pieces'. The pieces between two samples take their
+    /// m and mR/√(1 + m²) from `pieces`, the same numbers for every window they fall in.
+    fn plain_envelope(&self, s: f64, radius: f64, pieces: &Pieces) -> (f64, f64) {
         let t = self.track;
         let samples = t.samples();
         let (s0, ds) = (t.start(), t.spacing());
         let linear = |x: f64| t.elevation(x);
         let (lo, hi) = (s - radius, s + radius);
         let circle = |x: f64| (radius * radius - (x - s) * (x - s)).max(0.0).sqrt();
-        let mut best = (f64::NEG_INFINITY, s);
-        let mut piece = |a: f64, za: f64, b: f64, zb: f64| {
+        let consider = |best: &mut (f64, f64), a: f64, za: f64, m: f64, shift: f64, b: f64| {
+            let x = (s + shift).clamp(a, b);
+            let value = za + m * (x - a) + circle(x);
+            if value > best.0 {
+                *best = (value, x);
+            }
+        };
+        let piece = |best: &mut (f64, f64), a: f64, za: f64, b: f64, zb: f64| {
             if b - a <= 1e-12 {
                 return;
             }
             let m = (zb - za) / (b - a);
-            let x = (s + m * radius / (1.0 + m * m).sqrt()).clamp(a, b);
-            let value = za + m * (x - a) + circle(x);
-            if value > best.0 {
-                best = (value, x);
-            }
+            consider(best, a, za, m, m * radius / (1.0 + m * m).sqrt(), b);
         };
-        let (mut a, mut za) = (lo, linear(lo));
-        let first_k = ((lo - s0) / ds).ceil().max(0.0) as usize;
-        for (k, &z) in samples.iter().enumerate().skip(first_k) {
-            let x = s0 + k as f64 * ds;
-            if x >= hi {
-                break;
-            }
-            if x > lo {
-                piece(a, za, x, z);
-                (a, za) = (x, z);
-            }
+        let mut best = (f64::NEG_INFINITY, s);
+        // the samples strictly inside the window: from the first whose index is not below lo's
+        let xs = &pieces.x;
+        let mut first = (((lo - s0) / ds).ceil().max(0.0) as usize).min(xs.len());
+        while first < xs.len() && xs[first] <= lo {
+            first += 1;
         }
-        piece(a, za, hi, linear(hi));
+        let mut end = (first + (2.0 * radius / ds) as usize).min(xs.len());
+        while end > first && xs[end - 1] >= hi {
+            end -= 1;
+        }
+        while end < xs.len() && xs[end] < hi {
+            end += 1;
+        }
+        if first == end {
+            piece(&mut best, lo, linear(lo), hi, linear(hi));
+        } else {
+            piece(&mut best, lo, linear(lo), xs[first], samples[first]);
+            let inner = xs[first..end].windows(2).zip(&samples[first..end]);
+            for ((ab, &za), (&m, &shift)) in
+                inner.zip(pieces.slope[first..].iter().zip(&pieces.shift[first..]))
+            {
+                let (a, b) = (ab[0], ab[1]);
+                if b - a > 1e-12 {
+                    consider(&mut best, a, za, m, shift, b);
+                }
+            }
+            piece(&mut best, xs[end - 1], samples[end - 1], hi, linear(hi));
+        }
         if best.0 == f64::NEG_INFINITY {
             // a window narrower than the pieces' resolution: the circle's top on the ground below
             best = (linear(s) + radius, s);
@@ -382,6 +426,76 @@ fn golden_maximum(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    /// Every piece of the window solved from its own ends, left to right: what
+    /// [`Ground::plain_envelope`] does with each window's pieces taken from [`Pieces`].
+    fn full_scan(track: &TrackProfile, s: f64, radius: f64) -> (f64, f64) {
+        let samples = track.samples();
+        let (s0, ds) = (track.start(), track.spacing());
+        let (lo, hi) = (s - radius, s + radius);
+        let circle = |x: f64| (radius * radius - (x - s) * (x - s)).max(0.0).sqrt();
+        let mut corners = vec![(lo, track.elevation(lo))];
+        // from the first sample whose index is not below lo's: one just past lo by rounding is left out
+        let first_k = ((lo - s0) / ds).ceil().max(0.0) as usize;
+        for (k, &z) in samples.iter().enumerate().skip(first_k) {
+            let x = s0 + k as f64 * ds;
+            if x > lo && x < hi {
+                corners.push((x, z));
+            }
+        }
+        corners.push((hi, track.elevation(hi)));
+        let mut best = (f64::NEG_INFINITY, s);
+        for pair in corners.windows(2) {
+            let ((a, za), (b, zb)) = (pair[0], pair[1]);
+            if b - a <= 1e-12 {
+                continue;
+            }
+            let m = (zb - za) / (b - a);
+            let x = (s + m * radius / (1.0 + m * m).sqrt()).clamp(a, b);
+            let value = za + m * (x - a) + circle(x);
+            if value > best.0 {
+                best = (value, x);
+            }
+        }
+        if best.0 == f64::NEG_INFINITY {
+            best = (track.elevation(s) + radius, s);
+        }
+        Ground::height_and_slope_at(best, s, radius)
+    }
+
+    /// The pieces shared between windows give each window's envelope bit for bit as solved from
+    /// its own ends: on rough ground, on level ground (equal maxima either side of the top), on
+    /// steps between samples and past both ends of the line.
+    #[test]
+    fn the_shared_pieces_give_each_windows_own_bits() {
+        let rough: Vec<f64> = (0..400)
+            .map(|i| {
+                0.01 * (i as f64 * 0.37).sin()
+                    + 0.004 * (i as f64 * 1.9).cos()
+                    + 0.002 * (i as f64 * 5.3).sin()
+            })
+            .collect();
+        let steps: Vec<f64> = (0..400).map(|i| if (i / 40) % 2 == 0 { 0.0 } else { 0.15 }).collect();
+        let level = vec![0.25; 400];
+        let symmetric: Vec<f64> = (0..400).map(|i| 0.02 * (((i % 20) as f64) - 10.0).abs()).collect();
+        for z in [rough, steps, level, symmetric] {
+            let track = TrackProfile::new(-2.0, 0.02, z);
+            let ground = Ground::new(&track);
+            for radius in [0.005, 0.02, 0.3185, 0.61] {
+                let pieces = Pieces::new(&track, radius);
+                for k in 0..2000 {
+                    let s = -3.0 + k as f64 * 0.005;
+                    let (shared, own) =
+                        (ground.plain_envelope(s, radius, &pieces), full_scan(&track, s, radius));
+                    assert_eq!(
+                        (shared.0.to_bits(), shared.1.to_bits()),
+                        (own.0.to_bits(), own.1.to_bits()),
+                        "R {radius}, s {s}: {shared:?} vs {own:?}"
+                    );
+                }
+            }
+        }
+    }
+
     /// Where the ground is the samples' interpolant, the maximum straight from the samples is the
     /// general one (pieces, features, step edges) to rounding, beyond the samples too, and the
     /// slope of both is the heights' derivative.
@@ -393,11 +507,14 @@ mod tests {
         let ground = Ground::new(&track);
         let mut points = Vec::new();
         for radius in [0.02, 0.3185, 0.61] {
+            let pieces = Pieces::new(&track, radius);
             for k in 0..1700 {
                 let s = -3.0 + k as f64 * 0.0113;
                 assert!(ground.is_plain(s - radius, s + radius));
-                let (plain, general) =
-                    (ground.plain_envelope(s, radius), ground.general_envelope(s, radius, &mut points));
+                let (plain, general) = (
+                    ground.plain_envelope(s, radius, &pieces),
+                    ground.general_envelope(s, radius, &mut points),
+                );
                 assert!((plain.0 - general.0).abs() < 1e-14, "R {radius}, s {s}: {plain:?} vs {general:?}");
                 assert!(
                     (plain.1 - general.1).abs() < 1e-9 * (1.0 + general.1.abs()),
@@ -405,8 +522,8 @@ mod tests {
                 );
                 // the slope: the derivative of the heights
                 let h = 1e-6;
-                let numeric = (ground.plain_envelope(s + h, radius).0
-                    - ground.plain_envelope(s - h, radius).0)
+                let numeric = (ground.plain_envelope(s + h, radius, &pieces).0
+                    - ground.plain_envelope(s - h, radius, &pieces).0)
                     / (2.0 * h);
                 assert!(
                     (numeric - plain.1).abs() < 1e-4 * (1.0 + plain.1.abs()),

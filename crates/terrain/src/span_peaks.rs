@@ -85,6 +85,7 @@ impl SpanPeaks {
                 }
             })
             .collect();
+        let offset: Vec<f64> = (0..weight.len()).map(|offset| offset as f64 * ds).collect();
         let mut peaks: Vec<(f64, f64, f64)> = (0..nodes)
             .map(|k| {
                 let s = s0 + k as f64 * ds;
@@ -92,9 +93,10 @@ impl SpanPeaks {
                 let per_metre = (z_front - z_rear) / span;
                 let mut best = (s, f64::NEG_INFINITY, 0.0);
                 let mut highest = NOT_ABOVE;
-                let under = height[k..nodes.min(k + weight.len())].iter().zip(&weight).enumerate();
-                for (offset, (&z, &w)) in under.skip(first) {
-                    let d = offset as f64 * ds;
+                let end = nodes.min(k + weight.len());
+                let under =
+                    height[(k + first).min(end)..end].iter().zip(&weight[first..]).zip(&offset[first..]);
+                for ((&z, &w), &d) in under {
                     let rise = (z - (z_rear + per_metre * d)) * w;
                     if rise > highest {
                         highest = rise;

@@ -25,10 +25,11 @@ pub fn write_number(out: &mut String, v: f64) {
     let plain = (1e-4..1e15).contains(&v.abs());
     // Ryū lays out as wanted but for the integers' `.0` and the bands 1e-5..1e-4 and 1e15..1e16,
     // which it writes plain; only those are taken apart and laid out again.
-    let bytes = shortest.as_bytes();
-    // an exponent is at most `e-324`: only the tail needs looking at
-    let exponent = bytes[bytes.len().saturating_sub(5)..].contains(&b'e');
-    if plain != exponent {
+    // Ryū writes plain exactly when its shortest digits d have 1e-5 ≤ d < 1e16, which is when
+    // 1e-5 ≤ |v| < 1e16: 1e16 is a double, and 1e-5 lies inside the nearest double's rounding
+    // interval, so no other double's shortest digits reach either bound from the other side
+    let ryu_plain = (1e-5..1e16).contains(&v.abs());
+    if plain == ryu_plain {
         out.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
         return;
     }
@@ -157,6 +158,10 @@ mod tests {
             1e15,
             999999999999999.9,
             1e16,
+            f64::from_bits(1e16f64.to_bits() - 1),
+            1e-5,
+            f64::from_bits(1e-5f64.to_bits() - 1),
+            f64::from_bits(1e-5f64.to_bits() + 1),
             5e-324,
             f64::MAX,
             f64::MIN_POSITIVE,
