@@ -2,28 +2,21 @@
 //! no step in it or in its slope at either end, for fading a term in where a hard switch would make
 //! an energy (and the force that is its gradient) jump.
 
-use crate::lanes::Lanes;
+use crate::lanes::Lane;
 
 /// 3t² − 2t³ of `t` clamped to [0, 1], and its slope 6t(1 − t) times `per` (what t is per unit of
-/// the variable the caller differentiates by; 0 outside [0, 1]).
+/// the variable the caller differentiates by; 0 outside [0, 1]); on one value (`f64`) or on lanes.
 #[inline(always)]
-pub fn smooth_step(t: f64, per: f64) -> (f64, f64) {
+pub fn smooth_step<T: Lane>(t: T, per: T) -> (T, T) {
     let t = t.clamp(0.0, 1.0);
-    (t * t * (3.0 - t - t), 6.0 * t * (1.0 - t) * per)
-}
-
-/// [`smooth_step`] on lanes, the same operations.
-#[inline(always)]
-pub fn smooth_step_lanes<V: Lanes>(token: V::Token, t: V, per: V) -> (V, V) {
-    let (one, three, six) = (V::splat(token, 1.0), V::splat(token, 3.0), V::splat(token, 6.0));
-    let t = t.clamp(0.0, 1.0);
-    (t * t * (three - t - t), six * t * (one - t) * per)
+    // −t + 3 is 3 − t, one rounding either way
+    (t * t * ((-t + 3.0) - t), t * 6.0 * (-t + 1.0) * per)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lanes::F64x4;
+    use crate::lanes::{F64x4, Lanes};
 
     /// 0 and 1 at the ends with a level slope there, ½ in the middle, the slope the derivative of
     /// the value (central differences), and the lanes the same bits.
@@ -39,7 +32,7 @@ mod tests {
             assert!((smooth_step(t, 2.0).1 - 2.0 * numeric).abs() < 1e-8, "at {t}");
         }
         let ts = [-0.1, 0.2, 0.75, 1.3];
-        let (w, dw) = smooth_step_lanes::<F64x4>((), F64x4::new(ts), F64x4::splat(3.0));
+        let (w, dw) = smooth_step(F64x4::new(ts), F64x4::splat(3.0));
         for (k, &t) in ts.iter().enumerate() {
             assert_eq!((w.to_array()[k], dw.to_array()[k]), smooth_step(t, 3.0));
         }

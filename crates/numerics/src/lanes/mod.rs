@@ -71,6 +71,7 @@ pub const LANES: usize = 4;
 /// (`f64`) or on four lanes (a [`Lanes`] backend) with the same operations.
 pub trait Lane:
     Copy
+    + Neg<Output = Self>
     + Add<Output = Self>
     + Sub<Output = Self>
     + Mul<Output = Self>
@@ -82,6 +83,8 @@ pub trait Lane:
     fn sqrt(self) -> Self;
     /// 1/self.
     fn recip(self) -> Self;
+    /// `self.max(lo).min(hi)`: [`f64::clamp`] for `lo ≤ hi` (NaN stays NaN).
+    fn clamp(self, lo: f64, hi: f64) -> Self;
 }
 
 impl Lane for f64 {
@@ -93,13 +96,15 @@ impl Lane for f64 {
     fn recip(self) -> Self {
         1.0 / self
     }
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> Self {
+        f64::clamp(self, lo, hi)
+    }
 }
 
 /// Four lanes, operated on lane by lane. Operations with an `f64` take it as every lane's; write
 /// `a − x` as `-x + a` (the same IEEE operation).
-pub trait Lanes:
-    Lane + Neg<Output = Self> + SubAssign + Sub<f64, Output = Self> + Div<f64, Output = Self>
-{
+pub trait Lanes: Lane + SubAssign + Sub<f64, Output = Self> + Div<f64, Output = Self> {
     /// Proof that the processor runs this backend's instructions.
     type Token: Copy;
     /// A lane-wise condition.
@@ -124,8 +129,6 @@ pub trait Lanes:
     fn max(self, other: Self) -> Self;
     /// `other` where it is less, else `self`.
     fn min(self, other: Self) -> Self;
-    /// `self.max(lo).min(hi)`: [`f64::clamp`] for `lo ≤ hi` (NaN stays NaN).
-    fn clamp(self, lo: f64, hi: f64) -> Self;
     /// The magnitude of `self` with the sign of `sign`.
     fn copysign(self, sign: Self) -> Self;
     /// Where `self >= other` (false with a NaN).

@@ -46,6 +46,11 @@ impl Lane for F64x4 {
     fn recip(self) -> Self {
         F64x4(map(self.0, |x| 1.0 / x))
     }
+
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> Self {
+        self.max(F64x4::splat(lo)).min(F64x4::splat(hi))
+    }
 }
 
 impl Lanes for F64x4 {
@@ -92,11 +97,6 @@ impl Lanes for F64x4 {
     #[inline(always)]
     fn min(self, other: Self) -> Self {
         F64x4(zip(self.0, other.0, |a, b| if b < a { b } else { a }))
-    }
-
-    #[inline(always)]
-    fn clamp(self, lo: f64, hi: f64) -> Self {
-        self.max(F64x4::splat(lo)).min(F64x4::splat(hi))
     }
 
     #[inline(always)]

@@ -77,6 +77,11 @@ impl Lane for Sse2x2 {
     fn recip(self) -> Self {
         self.each(|a| unsafe { _mm_div_pd(_mm_set1_pd(1.0), a) })
     }
+
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> Self {
+        self.max(Self::splat((), lo)).min(Self::splat((), hi))
+    }
 }
 
 impl Lanes for Sse2x2 {
@@ -131,11 +136,6 @@ impl Lanes for Sse2x2 {
     #[inline(always)]
     fn min(self, other: Self) -> Self {
         other.pair(self, |o, s| unsafe { _mm_min_pd(o, s) })
-    }
-
-    #[inline(always)]
-    fn clamp(self, lo: f64, hi: f64) -> Self {
-        self.max(Self::splat((), lo)).min(Self::splat((), hi))
     }
 
     #[inline(always)]
@@ -273,6 +273,11 @@ impl Lane for Avx4 {
     fn recip(self) -> Self {
         Avx4(unsafe { _mm256_div_pd(_mm256_set1_pd(1.0), self.0) })
     }
+
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> Self {
+        Avx4(unsafe { _mm256_min_pd(_mm256_set1_pd(hi), _mm256_max_pd(_mm256_set1_pd(lo), self.0)) })
+    }
 }
 
 impl Lanes for Avx4 {
@@ -324,11 +329,6 @@ impl Lanes for Avx4 {
     #[inline(always)]
     fn min(self, other: Self) -> Self {
         Avx4(unsafe { _mm256_min_pd(other.0, self.0) })
-    }
-
-    #[inline(always)]
-    fn clamp(self, lo: f64, hi: f64) -> Self {
-        Avx4(unsafe { _mm256_min_pd(_mm256_set1_pd(hi), _mm256_max_pd(_mm256_set1_pd(lo), self.0)) })
     }
 
     #[inline(always)]

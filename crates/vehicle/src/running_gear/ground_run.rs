@@ -55,7 +55,7 @@
 //! (it is bent at a point).
 
 use numerics::lanes::{Lane, LaneMask, Lanes, LANES};
-use numerics::smooth_step::{smooth_step, smooth_step_lanes};
+use numerics::smooth_step::smooth_step;
 
 use crate::params::MAX_WHEELS;
 
@@ -351,7 +351,7 @@ impl GroundRun {
             let (u, du) = (field(0) + between * field(1), field(1) * per_metre);
             let (z, dz) = (field(2) + between * field(3), field(3) * per_metre);
             let (rise, d_rise) = (field(4) + between * field(5), field(5) * per_metre);
-            let (w, dw) = smooth_step_lanes(token, rise * inv_full_rise, inv_full_rise);
+            let (w, dw) = smooth_step(rise * inv_full_rise, inv_full_rise);
             let bend = span_bend([sa, za, va], [sb, zb, vb], [u, du, z, dz], (w, dw, d_rise), v_lanes);
             // a lane without a span, or a table entry without a peak (−∞ high), is masked off
             let bent = sb.lt(u).and(u.lt(sa)).and(bend.chord.lt(z));
