@@ -91,11 +91,6 @@ pub(crate) struct GroundRunPass {
     s: [f64; MAX_WHEELS + LANES],
     anchor: [f64; MAX_WHEELS + LANES],
     anchor_vz: [f64; MAX_WHEELS + LANES],
-    /// Per wheel, the peak under the span behind it as [`terrain::SpanPeaks::interval`] gives it:
-    /// place (m), height (m, −∞ where none) and rise (m) at the sample before, each followed by
-    /// its change to the next; and how far the wheel is between the two (1).
-    peak: [[f64; MAX_WHEELS]; 6],
-    peak_between: [f64; MAX_WHEELS],
     /// Per span (the lane of its rear wheel): ∂ΔL/∂z and ∂ΔL/∂s of its front anchor, and of its
     /// rear one (1).
     ahead_per_height: [f64; MAX_WHEELS + LANES],
@@ -115,8 +110,6 @@ impl Default for GroundRunPass {
             s: [0.0; MAX_WHEELS + LANES],
             anchor: [0.0; MAX_WHEELS + LANES],
             anchor_vz: [0.0; MAX_WHEELS + LANES],
-            peak: [[0.0; MAX_WHEELS]; 6],
-            peak_between: [0.0; MAX_WHEELS],
             ahead_per_height: [0.0; MAX_WHEELS + LANES],
             ahead_per_travel: [0.0; MAX_WHEELS + LANES],
             behind_per_height: [0.0; MAX_WHEELS],
@@ -326,18 +319,6 @@ impl GroundRun {
             (ld(wheels.vz) + dip_slope * v_lanes).store(&mut out.anchor_vz, at + 1);
             ld(wheels.s).store(&mut out.s, at + 1);
         }
-        // the peaks gathered wheel by wheel, interpolated on the lanes as `SpanPeaks::at` does; a
-        // lane without a span (a padding lane too) gets none, −∞ high
-        for i in 0..groups * LANES {
-            let (entry, between) = match self.span_behind[i] {
-                Some(k) => self.peaks[k].interval(wheels.s[i]),
-                None => (&terrain::SpanPeaks::NONE, 0.0),
-            };
-            for (field, &value) in out.peak.iter_mut().zip(entry) {
-                field[i] = value;
-            }
-            out.peak_between[i] = between;
-        }
         let (mut stretch, mut rate) = ([zero; 2], [zero; 2]);
         for g in 0..groups {
             let at = g * LANES;
@@ -346,11 +327,23 @@ impl GroundRun {
             let ahead = |a: &[f64; MAX_WHEELS + LANES]| V::load(token, a, at);
             let (sb, zb, vb) = (on(&out.s), on(&out.anchor), on(&out.anchor_vz));
             let (sa, za, va) = (ahead(&out.s), ahead(&out.anchor), ahead(&out.anchor_vz));
-            let (between, per_metre) = (ld(&out.peak_between), ld(&self.per_metre));
-            let field = |k: usize| ld(&out.peak[k]);
-            let (u, du) = (field(0) + between * field(1), field(1) * per_metre);
-            let (z, dz) = (field(2) + between * field(3), field(3) * per_metre);
-            let (rise, d_rise) = (field(4) + between * field(5), field(5) * per_metre);
+            // the peaks gathered wheel by wheel, interpolated on the lanes as `SpanPeaks::at`
+            // does; a lane without a span (a padding lane too) gets none, −∞ high
+            let interval = |j: usize| match self.span_behind[at + j] {
+                Some(k) => self.peaks[k].interval(wheels.s[at + j]),
+                None => (&terrain::SpanPeaks::NONE, 0.0),
+            };
+            let entries = [interval(0), interval(1), interval(2), interval(3)];
+            // place and height with their changes, four fields of each entry, by one transpose
+            let head = |j: usize| entries[j].0.first_chunk::<LANES>().expect("an entry has six fields");
+            let [u0, du0, z0, dz0] = V::transpose(token, [head(0), head(1), head(2), head(3)]);
+            let field = |k: usize| V::from_array(token, entries.map(|(entry, _)| entry[k]));
+            let (r0, dr0) = (field(4), field(5));
+            let between = V::from_array(token, entries.map(|(_, between)| between));
+            let per_metre = ld(&self.per_metre);
+            let (u, du) = (u0 + between * du0, du0 * per_metre);
+            let (z, dz) = (z0 + between * dz0, dz0 * per_metre);
+            let (rise, d_rise) = (r0 + between * dr0, dr0 * per_metre);
             let (w, dw) = smooth_step(rise * inv_full_rise, inv_full_rise);
             let bend = span_bend([sa, za, va], [sb, zb, vb], [u, du, z, dz], (w, dw, d_rise), v_lanes);
             // a lane without a span, or a table entry without a peak (−∞ high), is masked off
