@@ -144,9 +144,11 @@ pub fn analyse(vehicle: &VehicleParams, speed_mps: f64) -> Result<Vec<Mode>, Veh
     let mut complex = Vec::new();
     let mut real: Vec<(Motion, f64, [f64; MOTIONS])> = Vec::new();
     for lambda in eigenvalues.iter() {
-        // a repeated real root (a critically damped controller) splits by √ε under finite
-        // differences into a pair with a tiny imaginary part: treat |Im λ| < 1e-3·|λ| as real
-        let is_real = lambda.im.abs() < 1e-3 * lambda.norm();
+        // a repeated real root (a critically damped controller) splits under finite differences
+        // into a pair with a small imaginary part (the `m113`'s surge by 4e-3 of |λ|): treat
+        // |Im λ| < 1e-2·|λ| as real. A true pair that close to the axis has ζ > 0.99995 and a
+        // decrement below e^-300: it does not swing either
+        let is_real = lambda.im.abs() < 1e-2 * lambda.norm();
         if lambda.norm() < 1e-7 * scale.max(1.0) || lambda.im < 0.0 {
             continue;
         }

@@ -382,7 +382,8 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
 /// `modes` linearises about the smooth track: the shoe joints are an excitation, not a stiffness.
 /// Along the path nothing but the speed controller then holds the hull on flat ground, so the surge
 /// mode is the controller's own closed form, x'' = −k_v·x' − k_s·x: ω_n = √k_s and ζ = k_v/(2√k_s),
-/// for both presets. Wheels resting in the joints' dips would hold the hull along the path as a
+/// for both presets, critically damped as the controller is, not listed as swinging. Wheels resting
+/// in the joints' dips would hold the hull along the path as a
 /// groove does and stiffen it (the `m113`'s surge came out at 0.18 or 0.24 Hz so, by where its wheels
 /// sat in them, not at 0.16 Hz).
 #[test]
@@ -403,6 +404,14 @@ fn the_modes_take_the_track_smooth() {
             "{name}: surge ζ {}, the controller's {zeta}",
             surge.damping_ratio
         );
+        // the controller is critically damped (ζ = 1): it does not swing
+        if (zeta - 1.0).abs() < 1e-12 {
+            assert_eq!(
+                (surge.damped_frequency_hz, surge.decrement),
+                (None, None),
+                "{name}: a critically damped surge listed as swinging"
+            );
+        }
     }
 }
 
