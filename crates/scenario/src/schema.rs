@@ -969,6 +969,21 @@ mod tests {
         assert!(err.contains("[[events]] #2 unknown key 'impuls'"), "{err}");
     }
 
+    /// A key missing from the top level is on no line and in no table: not blamed on the table
+    /// that opens the file, nor on the key on its first line.
+    #[test]
+    fn a_missing_top_level_key_is_not_blamed_on_the_first_table() {
+        assert_eq!(load("[motion]\nspeed_kmh = 5\n").unwrap_err(), "s.toml: missing key 'duration'");
+        assert_eq!(load("[vehicle]\npreset = \"mbt\"\n").unwrap_err(), "s.toml: missing key 'duration'");
+        assert_eq!(load("# a run\nduration = 5.0\n[motion]\n").unwrap_err(), "s.toml: missing key 'vehicle'");
+        // a key missing from a table still names the table and its header's line
+        let err =
+            load("duration = 5.0\n[vehicle]\npreset = \"mbt\"\n[[events]]\ntype = \"fire\"\n").unwrap_err();
+        assert_eq!(err, "s.toml:4: [[events]] #1 missing key 'at'");
+        let err = load("[[events]]\ntype = \"fire\"\n").unwrap_err();
+        assert_eq!(err, "s.toml:1: [[events]] #1 missing key 'at'");
+    }
+
     #[test]
     fn wrong_type_names_the_key() {
         let err = load("duration = \"long\"\n[vehicle]\npreset = \"mbt\"\n").unwrap_err();

@@ -343,6 +343,13 @@ pub fn describe_toml_error(name: &str, text: &str, err: &toml::de::Error) -> Str
     let Some(span) = err.span() else {
         return format!("{name}: {message}");
     };
+    // A key missing from a table comes with the table's span: a `[table]`'s starts at its header,
+    // the top level's at the file's start (its own keys, none if it has none). A key missing from
+    // the top level is on no line, and the table that opens the file is not the one missing it.
+    let top_level = span.start == 0 && (span.is_empty() || !text.starts_with('['));
+    if top_level && message.starts_with("missing key") {
+        return format!("{name}: {message}");
+    }
     let start = span.start.min(text.len());
     let line = text[..start].matches('\n').count() + 1;
     let table = enclosing_table(text, start);
