@@ -150,30 +150,44 @@ impl RollingEnvelope {
 /// The centre height (m) and its slope (1) of a circle of `radius` resting on `track` above `s`,
 /// by the exact maximum (see the module docs): the reference the precomputed cells are built from.
 pub fn exact_centre_height(track: &TrackProfile, radius: f64, s: f64) -> (f64, f64) {
-    Ground::new(track).envelope(s, radius, &Pieces::new(track, radius), &mut Vec::new())
+    Ground::new(track).envelope(s, radius, &Pieces::under(track, radius, s), &mut Vec::new())
 }
 
 /// Per pair of neighbouring samples of a line, the piece of ground between them: its slope m (1)
 /// and where a circle of one radius on it rests, mR/√(1 + m²) (m) ahead of the circle's centre;
-/// and the samples' places (m).
+/// and the samples' places (m). For the samples from `offset` on.
 struct Pieces {
+    offset: usize,
     x: Vec<f64>,
     slope: Vec<f64>,
     shift: Vec<f64>,
 }
 
 impl Pieces {
+    /// Every piece of `track`, for a circle of `radius`.
     fn new(track: &TrackProfile, radius: f64) -> Self {
+        Self::over(track, radius, 0..track.samples().len())
+    }
+
+    /// The pieces under a circle of `radius` centred above `s`, and one sample more either side.
+    fn under(track: &TrackProfile, radius: f64, s: f64) -> Self {
+        let (s0, ds, len) = (track.start(), track.spacing(), track.samples().len());
+        let index = |x: f64| ((x - s0) / ds).clamp(0.0, len as f64);
+        let from = (index(s - radius).floor() as usize).saturating_sub(1);
+        let to = (index(s + radius).ceil() as usize + 2).min(len);
+        Self::over(track, radius, from..to.max(from))
+    }
+
+    fn over(track: &TrackProfile, radius: f64, samples: std::ops::Range<usize>) -> Self {
         let (s0, ds) = (track.start(), track.spacing());
-        let x: Vec<f64> = (0..track.samples().len()).map(|k| s0 + k as f64 * ds).collect();
-        let slope: Vec<f64> = track
-            .samples()
+        let x: Vec<f64> = samples.clone().map(|k| s0 + k as f64 * ds).collect();
+        let slope: Vec<f64> = track.samples()[samples.clone()]
             .windows(2)
             .zip(x.windows(2))
             .map(|(z, x)| (z[1] - z[0]) / (x[1] - x[0]))
             .collect();
         let shift = slope.iter().map(|&m| m * radius / (1.0 + m * m).sqrt()).collect();
-        Pieces { x, slope, shift }
+        Pieces { offset: samples.start, x, slope, shift }
     }
 }
 
@@ -286,8 +300,10 @@ impl<'a> Ground<'a> {
         };
         let mut best = (f64::NEG_INFINITY, s);
         // the samples strictly inside the window: from the first whose index is not below lo's
-        let xs = &pieces.x;
-        let mut first = (((lo - s0) / ds).ceil().max(0.0) as usize).min(xs.len());
+        // (indices into `pieces`, which hold the samples from `pieces.offset` on)
+        let (xs, zs) = (&pieces.x, &samples[pieces.offset..pieces.offset + pieces.x.len()]);
+        let first_sample = ((lo - s0) / ds).ceil().max(0.0) as usize;
+        let mut first = first_sample.saturating_sub(pieces.offset).min(xs.len());
         while first < xs.len() && xs[first] <= lo {
             first += 1;
         }
@@ -301,8 +317,8 @@ impl<'a> Ground<'a> {
         if first == end {
             piece(&mut best, lo, linear(lo), hi, linear(hi));
         } else {
-            piece(&mut best, lo, linear(lo), xs[first], samples[first]);
-            let inner = xs[first..end].windows(2).zip(&samples[first..end]);
+            piece(&mut best, lo, linear(lo), xs[first], zs[first]);
+            let inner = xs[first..end].windows(2).zip(&zs[first..end]);
             for ((ab, &za), (&m, &shift)) in
                 inner.zip(pieces.slope[first..].iter().zip(&pieces.shift[first..]))
             {
@@ -311,7 +327,7 @@ impl<'a> Ground<'a> {
                     consider(&mut best, a, za, m, shift, b);
                 }
             }
-            piece(&mut best, xs[end - 1], samples[end - 1], hi, linear(hi));
+            piece(&mut best, xs[end - 1], zs[end - 1], hi, linear(hi));
         }
         if best.0 == f64::NEG_INFINITY {
             // a window narrower than the pieces' resolution: the circle's top on the ground below
@@ -491,6 +507,9 @@ mod tests {
                         (own.0.to_bits(), own.1.to_bits()),
                         "R {radius}, s {s}: {shared:?} vs {own:?}"
                     );
+                    // and with only the pieces under the window, as a single look-up takes them
+                    let under = ground.plain_envelope(s, radius, &Pieces::under(&track, radius, s));
+                    assert_eq!((under.0.to_bits(), under.1.to_bits()), (own.0.to_bits(), own.1.to_bits()));
                 }
             }
         }
