@@ -186,9 +186,16 @@ impl Pieces {
             .zip(x.windows(2))
             .map(|(z, x)| (z[1] - z[0]) / (x[1] - x[0]))
             .collect();
-        let shift = slope.iter().map(|&m| m * radius / (1.0 + m * m).sqrt()).collect();
+        let shift = slope.iter().map(|&m| resting_offset(m, radius)).collect();
         Pieces { offset: samples.start, x, slope, shift }
     }
+}
+
+/// m, how far ahead of its centre a circle of `radius` rests on a line of slope `m` (1): where the
+/// circle's own slope is −m, mR/√(1 + m²).
+#[inline(always)]
+fn resting_offset(m: f64, radius: f64) -> f64 {
+    m * radius / (1.0 + m * m).sqrt()
 }
 
 /// A track line as its base (linear between samples) plus its features in closed form.
@@ -296,7 +303,7 @@ impl<'a> Ground<'a> {
                 return;
             }
             let m = (zb - za) / (b - a);
-            consider(best, a, za, m, m * radius / (1.0 + m * m).sqrt(), b);
+            consider(best, a, za, m, resting_offset(m, radius), b);
         };
         let mut best = (f64::NEG_INFINITY, s);
         // the samples strictly inside the window: from the first whose index is not below lo's
@@ -397,7 +404,7 @@ impl<'a> Ground<'a> {
                 let eps = 1e-9 * (b - a);
                 let (za, zb) = (self.z(a + eps), self.z(b - eps));
                 let m = (zb - za) / (b - a - 2.0 * eps);
-                let x = (s + m * radius / (1.0 + m * m).sqrt()).clamp(a, b);
+                let x = (s + resting_offset(m, radius)).clamp(a, b);
                 consider(za + m * (x - a - eps) + circle(x), x);
             }
         }
