@@ -31,6 +31,7 @@
 //! the string's length and pull are those over the higher one alone.
 
 use crate::envelope::RollingEnvelope;
+use crate::profile::CellGrid;
 
 /// m, how far above the chord a sample must stand to count: far below anything a track feels,
 /// far above the rounding of a chord along a sloping line.
@@ -155,7 +156,7 @@ impl SpanPeaks {
     /// (1, from 0 at the one before).
     #[inline(always)]
     pub fn interval(&self, s: f64) -> (&[f64; 6], f64) {
-        let x = (s - self.s0) * self.inv_ds;
+        let x = self.grid().cell_coordinate(s);
         // through u32, whose saturating conversion is a clamp (NaN to 0)
         let k = x as u32 as usize;
         match self.intervals.get(k) {
@@ -164,9 +165,16 @@ impl SpanPeaks {
         }
     }
 
-    /// 1/m, the samples per metre the peaks' rates are taken over.
-    pub fn per_metre(&self) -> f64 {
-        self.inv_ds
+    /// Where a span's rear end falls among the entries: entry `⌊u⌋` at cell coordinate `u`, for
+    /// `0 ≤ u < last` (elsewhere [`Self::NONE`]), as [`Self::interval`] finds it.
+    #[inline]
+    pub fn grid(&self) -> CellGrid {
+        CellGrid { s0: self.s0, inv_ds: self.inv_ds, last: self.intervals.len() as f64 }
+    }
+
+    /// The entries of [`Self::grid`], as [`Self::interval`] gives them.
+    pub fn entries(&self) -> &[[f64; 6]] {
+        &self.intervals
     }
 }
 

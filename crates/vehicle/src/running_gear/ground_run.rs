@@ -36,11 +36,13 @@
 //!
 //! **Lanes.** The stepping loop runs the law on the road wheels' lanes ([`GroundRun::pass`]): each
 //! lane is the span arriving at its wheel from the one ahead, its anchors loaded from arrays stored
-//! one lane on, the peaks gathered wheel by wheel; every span is worked out and those not bent are
-//! masked off, with no branch (on a rough course almost every lane group has a bent span).
-//! [`GroundRun::bends`] takes the law a span at a time, for the energy; both take one span's bend
-//! from the one generic statement of it, and the lanes' gathering and interpolation of the peaks
-//! are held to the scalar look-up (`lanes_agree_with_the_scalar_law`).
+//! one lane on, its entry in the peaks' tables found on the lanes (the tables end to end, so that
+//! an entry's index is one lane-wise sum) and gathered wheel by wheel; every span is worked out and
+//! those not bent are masked off, with no branch (on a rough course almost every lane group has a
+//! bent span). [`GroundRun::bends`] takes the law a span at a time, for the energy; both take one
+//! span's bend from the one generic statement of it, and the lanes' gathering and interpolation of
+//! the peaks are held to the scalar look-up (`lanes_agree_with_the_scalar_law`, on and off the
+//! tables' ends).
 //!
 //! **Continuity.** The peak is [`terrain::SpanPeaks`]'s between the samples either side of the
 //! rear wheel (moving with it), faded out next to either wheel, and the bend is faded in over a
@@ -70,14 +72,22 @@ pub(crate) struct GroundRun {
     left: [f64; MAX_WHEELS],
     right: [f64; MAX_WHEELS],
     peaks: Vec<terrain::SpanPeaks>,
+    /// Every table's entries end to end after one without a peak, for the lanes' gather; per
+    /// wheel, where its span's table starts among them.
+    entries: Vec<[f64; 6]>,
+    entries_base: [f64; MAX_WHEELS],
     /// m, per wheel: its rolling radius (wheel plus shoe).
     rolling_radius: [f64; MAX_WHEELS],
     /// m, half the shoe's thickness: the pins above the shoe's underside.
     half_shoe: f64,
     /// 1/m, over how far a peak's rise above the chord between the ground under its wheels.
     inv_full_rise: f64,
-    /// 1/m, per wheel: the samples per metre of its span's peaks (0 without one).
+    /// Per wheel, its span's peaks' grid ([`terrain::SpanPeaks::grid`]): where it starts (m), the
+    /// samples per metre (1/m) and the end of its entries (in entries; 0 without a span, so that no
+    /// place falls in it).
+    peaks_s0: [f64; MAX_WHEELS],
     per_metre: [f64; MAX_WHEELS],
+    peaks_last: [f64; MAX_WHEELS],
     count: usize,
 }
 
@@ -226,10 +236,14 @@ impl GroundRun {
             left: [0.0; MAX_WHEELS],
             right: [0.0; MAX_WHEELS],
             peaks: Vec::new(),
+            entries: vec![terrain::SpanPeaks::NONE],
+            entries_base: [0.0; MAX_WHEELS],
             rolling_radius: [0.0; MAX_WHEELS],
             half_shoe: 0.5 * shoe_thickness,
             inv_full_rise: 1.0 / full_rise,
+            peaks_s0: [0.0; MAX_WHEELS],
             per_metre: [0.0; MAX_WHEELS],
+            peaks_last: [0.0; MAX_WHEELS],
             count: wheels.len(),
         };
         let mut tables: Vec<(usize, f64)> = Vec::new();
@@ -248,7 +262,18 @@ impl GroundRun {
                 tables.len() - 1
             });
             run.span_behind[i] = Some(k);
-            run.per_metre[i] = run.peaks[k].per_metre();
+            let grid = run.peaks[k].grid();
+            (run.peaks_s0[i], run.per_metre[i], run.peaks_last[i]) = (grid.s0, grid.inv_ds, grid.last);
+        }
+        let mut bases = Vec::new();
+        for table in &run.peaks {
+            bases.push(run.entries.len());
+            run.entries.extend_from_slice(table.entries());
+        }
+        // the lanes find entries as i32; a course's samples are bounded well below
+        assert!(run.entries.len() <= i32::MAX as usize, "too many span peaks for the lanes");
+        for (base, k) in run.entries_base.iter_mut().zip(run.span_behind) {
+            *base = k.map_or(0.0, |k| bases[k] as f64);
         }
         run
     }
@@ -327,20 +352,23 @@ impl GroundRun {
             let ahead = |a: &[f64; MAX_WHEELS + LANES]| V::load(token, a, at);
             let (sb, zb, vb) = (on(&out.s), on(&out.anchor), on(&out.anchor_vz));
             let (sa, za, va) = (ahead(&out.s), ahead(&out.anchor), ahead(&out.anchor_vz));
-            // the peaks gathered wheel by wheel, interpolated on the lanes as `SpanPeaks::at`
-            // does; a lane without a span (a padding lane too) gets none, −∞ high
-            let interval = |j: usize| match self.span_behind[at + j] {
-                Some(k) => self.peaks[k].interval(wheels.s[at + j]),
-                None => (&terrain::SpanPeaks::NONE, 0.0),
-            };
-            let entries = [interval(0), interval(1), interval(2), interval(3)];
-            // place and height with their changes, four fields of each entry, by one transpose
-            let head = |j: usize| entries[j].0.first_chunk::<LANES>().expect("an entry has six fields");
-            let [u0, du0, z0, dz0] = V::transpose(token, [head(0), head(1), head(2), head(3)]);
-            let field = |k: usize| V::from_array(token, entries.map(|(entry, _)| entry[k]));
-            let (r0, dr0) = (field(4), field(5));
-            let between = V::from_array(token, entries.map(|(_, between)| between));
+            // each span's entry found on the lanes as `SpanPeaks::interval` finds it, gathered
+            // wheel by wheel and interpolated on the lanes as `SpanPeaks::at` does; a lane without
+            // a span (a padding lane too) gets none, −∞ high
             let per_metre = ld(&self.per_metre);
+            let x = terrain::CellGrid::coordinate_of(ld(wheels.s), ld(&self.peaks_s0), per_metre);
+            let on_entries = x.ge(zero).and(x.lt(ld(&self.peaks_last)));
+            let (_, fraction) = x.whole_and_fraction();
+            let between = on_entries.select(fraction, zero);
+            // its index among all tables' entries, 0 (none) off them: x − (x − ⌊x⌋) is ⌊x⌋ exactly
+            let index = on_entries.select(ld(&self.entries_base) + (x - fraction), zero);
+            let (index, _) = index.whole_and_fraction();
+            let entries = index.map(|i| &self.entries[i as usize]);
+            // place and height with their changes, four fields of each entry, by one transpose
+            let head = |j: usize| entries[j].first_chunk::<LANES>().expect("an entry has six fields");
+            let [u0, du0, z0, dz0] = V::transpose(token, [head(0), head(1), head(2), head(3)]);
+            let field = |k: usize| V::from_array(token, entries.map(|entry| entry[k]));
+            let (r0, dr0) = (field(4), field(5));
             let (u, du) = (u0 + between * du0, du0 * per_metre);
             let (z, dz) = (z0 + between * dz0, dz0 * per_metre);
             let (rise, d_rise) = (r0 + between * dr0, dr0 * per_metre);
@@ -589,9 +617,12 @@ mod tests {
                 .collect();
             let run = GroundRun::new(&wheels, [&pins[0], &pins[1]], (shoe, pitch), 0.01);
             let mut bent_spans = 0;
-            for trial in 0..60 {
+            // the last trials put the wheels partly or wholly off either end of the 40 m lines
+            let off_the_ends = [-9.0, -0.3, 1.2, 2.6, 37.9, 39.4, 40.8, 50.0];
+            for trial in 0..60 + off_the_ends.len() {
                 let wobble = |i: usize, k: f64| ((trial * 31 + i * 17) as f64 * k).sin();
-                let hull_s = 5.0 + 0.173 * trial as f64;
+                let hull_s =
+                    off_the_ends.get(trial.wrapping_sub(60)).copied().unwrap_or(5.0 + 0.173 * trial as f64);
                 let ends: Vec<SpanEnd> = wheels
                     .iter()
                     .enumerate()
