@@ -53,11 +53,47 @@ pub(crate) struct BeltLanes {
     /// Per side, its first and last road wheel's lane.
     first_of: [usize; 2],
     last_of: [usize; 2],
+    /// The end spans' lanes of what does not move with the wheels.
+    ends: EndLanes,
     /// Per lane group, whether every span arriving in it from a road wheel runs between pulleys of
     /// one radius (the end spans and padding aside): there the common tangent is the line of
     /// centres and the wrap's turn adds (r_b − r_a)·turn = 0 to the length, so neither is
     /// computed.
     equal_radii: [bool; MAX_WHEELS / LANES],
+}
+
+/// The end spans' constants in their lanes, [left first, right first, left last, right last]
+/// ([`BeltLanes::end_spans`]): the hull wheel each leaves from or arrives at (m, hull x and z
+/// relative to the COM; a first span leaves its front one, a last span arrives at its rear one),
+/// the pulleys' pitch-line radii ahead and behind (m, before the polygon's sag at the hull wheel),
+/// and the span at design: unit direction (x, z) and length (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct EndLanes {
+    hull_wheel_x: [f64; LANES],
+    hull_wheel_z: [f64; LANES],
+    radius_ahead: [f64; LANES],
+    radius_behind: [f64; LANES],
+    design_x: [f64; LANES],
+    design_z: [f64; LANES],
+    design_length: [f64; LANES],
+}
+
+impl EndLanes {
+    fn new(sides: &[BeltSide; 2]) -> Self {
+        // lane k: side k's first span; lane 2 + k: its last
+        let lanes = |first: &dyn Fn(&BeltSide) -> f64, last: &dyn Fn(&BeltSide) -> f64| {
+            [first(&sides[0]), first(&sides[1]), last(&sides[0]), last(&sides[1])]
+        };
+        EndLanes {
+            hull_wheel_x: lanes(&|side| side.front.0, &|side| side.rear.0),
+            hull_wheel_z: lanes(&|side| side.front.1, &|side| side.rear.1),
+            radius_ahead: lanes(&|side| side.radius[0], &|side| side.radius[side.wheels]),
+            radius_behind: lanes(&|side| side.radius[1], &|side| side.radius[side.wheels + 1]),
+            design_x: lanes(&|side| side.design_direction[0].0, &|side| side.design_direction[side.wheels].0),
+            design_z: lanes(&|side| side.design_direction[0].1, &|side| side.design_direction[side.wheels].1),
+            design_length: lanes(&|side| side.design_length[0], &|side| side.design_length[side.wheels]),
+        }
+    }
 }
 
 /// One evaluation's intermediate results (kept with the rates, so no array is cleared on the
@@ -109,6 +145,7 @@ impl BeltLanes {
             first_of: [0; 2],
             last_of: [0; 2],
             equal_radii: [true; MAX_WHEELS / LANES],
+            ends: EndLanes::new(&sides),
             sides,
         };
         for k in 0..2 {
@@ -293,25 +330,20 @@ impl BeltLanes {
         arm: &ArmPass,
         sags: &[[(f64, f64); 2]; 2],
     ) -> [EndSpan; 4] {
-        // a value per lane from its side k's first span and its last
-        let lanes = |first: &dyn Fn(usize) -> f64, last: &dyn Fn(usize) -> f64| {
-            V::from_array(token, [first(0), first(1), last(0), last(1)])
-        };
-        let side = |k: usize| &self.sides[k];
-        let n = |k: usize| self.sides[k].wheels;
+        let e = &self.ends;
+        let ld = |a: &[f64; LANES]| V::load(token, a, 0);
         // the arm pass keeps wheel i's centre at index i + 1
-        let (first, last) = (|k: usize| self.first_of[k] + 1, |k: usize| self.last_of[k] + 1);
-        let ax = lanes(&|k| side(k).front.0, &|k| arm.centre_x[last(k)]);
-        let az = lanes(&|k| side(k).front.1, &|k| arm.centre_z[last(k)]);
-        let bx = lanes(&|k| arm.centre_x[first(k)], &|k| side(k).rear.0);
-        let bz = lanes(&|k| arm.centre_z[first(k)], &|k| side(k).rear.1);
-        let ra = lanes(&|k| side(k).radius[0] - sags[k][0].0, &|k| side(k).radius[n(k)]);
-        let rb = lanes(&|k| side(k).radius[1], &|k| side(k).radius[n(k) + 1] - sags[k][1].0);
-        let design = (
-            lanes(&|k| side(k).design_direction[0].0, &|k| side(k).design_direction[n(k)].0),
-            lanes(&|k| side(k).design_direction[0].1, &|k| side(k).design_direction[n(k)].1),
-        );
-        let design_length = lanes(&|k| side(k).design_length[0], &|k| side(k).design_length[n(k)]);
+        let ([f0, f1], [l0, l1]) = (self.first_of.map(|i| i + 1), self.last_of.map(|i| i + 1));
+        let (hx, hz) = (&e.hull_wheel_x, &e.hull_wheel_z);
+        let ax = V::from_array(token, [hx[0], hx[1], arm.centre_x[l0], arm.centre_x[l1]]);
+        let az = V::from_array(token, [hz[0], hz[1], arm.centre_z[l0], arm.centre_z[l1]]);
+        let bx = V::from_array(token, [arm.centre_x[f0], arm.centre_x[f1], hx[2], hx[3]]);
+        let bz = V::from_array(token, [arm.centre_z[f0], arm.centre_z[f1], hz[2], hz[3]]);
+        // the polygon's sag at the hull wheel, none at the road wheel (r − 0 is r, to the bit)
+        let ra = ld(&e.radius_ahead) - V::from_array(token, [sags[0][0].0, sags[1][0].0, 0.0, 0.0]);
+        let rb = ld(&e.radius_behind) - V::from_array(token, [0.0, 0.0, sags[0][1].0, sags[1][1].0]);
+        let design = (ld(&e.design_x), ld(&e.design_z));
+        let design_length = ld(&e.design_length);
         let (dx, dz) = (bx - ax, bz - az);
         let distance = (dx * dx + dz * dz).sqrt();
         let inv = distance.recip();
