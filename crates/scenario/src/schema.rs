@@ -328,7 +328,7 @@ impl Loaded {
         let scenario: Scenario =
             toml::from_str(text).map_err(|e| Error::invalid(describe_toml_error(name, text, &e)))?;
         scenario.check().map_err(|e| {
-            let line = e.key.and_then(|key| vehicle::vehicle_file::key_line(text, key));
+            let line = e.key_path().and_then(|key| vehicle::vehicle_file::key_line(text, &key));
             at_line(name, line, &e.message)
         })?;
         Ok(Self { scenario, name: name.to_string(), base_dir })
@@ -382,6 +382,38 @@ impl Invalid {
     fn at(key: &'static str, message: String) -> Self {
         Self { key: Some(key), message }
     }
+
+    /// The key path of the value at fault (`motion.speed_kmh`, `terrain.obstacles[0].radius`):
+    /// the one given, else the one the message starts with.
+    pub fn key_path(&self) -> Option<String> {
+        self.key.map(str::to_string).or_else(|| key_named_by(&self.message))
+    }
+}
+
+/// The key path a check's message names at its start, as the checks write it: `key: ...` at the
+/// top level, `[table] key: ...` or `[table]: ...`, and `[[array]] #N (type) key: ...` for the Nth
+/// table of an array (`[[array]] #N type: ...`, `[[array]] #N (type): ...`).
+fn key_named_by(message: &str) -> Option<String> {
+    let (head, _) = message.split_once(':')?;
+    let is_name = |k: &str| !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let join = |table: String, key: &str| if key.is_empty() { table } else { format!("{table}.{key}") };
+    if let Some(rest) = head.strip_prefix("[[") {
+        let (array, rest) = rest.split_once("]] #")?;
+        let (number, rest) = rest.split_once(' ').unwrap_or((rest, ""));
+        let index = number.parse::<usize>().ok()?.checked_sub(1)?;
+        let rest = rest.trim_start();
+        let key = match rest.strip_prefix('(') {
+            Some(kind) => kind.split_once(')')?.1.trim(),
+            None => rest,
+        };
+        return (is_name(key) || key.is_empty()).then(|| join(format!("{array}[{index}]"), key));
+    }
+    if let Some(rest) = head.strip_prefix('[') {
+        let (table, key) = rest.split_once(']')?;
+        let key = key.trim();
+        return (is_name(key) || key.is_empty()).then(|| join(table.to_string(), key));
+    }
+    is_name(head).then(|| head.to_string())
 }
 
 /// `x` as Rust writes it (`2`, `0.001`), but `1e-300` rather than three hundred digits.
@@ -993,13 +1025,13 @@ mod tests {
     #[test]
     fn bad_class_is_reported_as_the_issue_says() {
         let text = format!("{MINIMAL}[terrain]\ntype = \"iso8608\"\nclass = \"Z\"\n");
-        assert_eq!(load(&text).unwrap_err(), "s.toml: [terrain] class: expected one of A..H, got 'Z'");
+        assert_eq!(load(&text).unwrap_err(), "s.toml:6: [terrain] class: expected one of A..H, got 'Z'");
     }
 
     #[test]
     fn output_rate_must_divide_the_step_rate() {
         let err = load(&format!("output_rate = 300\n{MINIMAL}")).unwrap_err();
-        assert!(err.starts_with("s.toml: output_rate:"), "{err}");
+        assert!(err.starts_with("s.toml:1: output_rate:"), "{err}");
         let ok = load(&format!("output_rate = 250\n{MINIMAL}")).unwrap();
         let timing = ok.scenario.timing();
         assert_eq!((timing.steps, timing.decimation, timing.rows), (2000, 4, 501));
@@ -1031,9 +1063,9 @@ mod tests {
     #[test]
     fn vehicle_needs_exactly_one_of_preset_and_file() {
         let both = load("duration = 2\n[vehicle]\npreset = \"mbt\"\nfile = \"t.toml\"\n").unwrap_err();
-        assert_eq!(both, "s.toml: [vehicle]: give preset or file, not both");
+        assert_eq!(both, "s.toml:2: [vehicle]: give preset or file, not both");
         let neither = load("duration = 2\n[vehicle]\nmass = 3\n").unwrap_err();
-        assert!(neither.starts_with("s.toml: [vehicle]: needs preset (m113, mbt) or file"), "{neither}");
+        assert!(neither.starts_with("s.toml:2: [vehicle]: needs preset (m113, mbt) or file"), "{neither}");
         let file = load("duration = 2\n[vehicle]\nfile = \"t.toml\"\nmass = 3\n").unwrap();
         assert_eq!(file.scenario.vehicle.label(), "t.toml");
     }
@@ -1048,9 +1080,48 @@ mod tests {
         assert_eq!(err, "s.toml:1: duration: 0.0005 s is shorter than one step of dt = 0.001 s");
         let err = load(&format!("output_rate = 0.25\n{MINIMAL}")).unwrap_err();
         assert!(err.starts_with("s.toml:1: output_rate: 0.25 Hz gives fewer than two rows"), "{err}");
-        // Too fast a rate keeps its message (and no line).
+        // too fast a rate keeps its message
         let err = load(&format!("output_rate = 2000\n{MINIMAL}")).unwrap_err();
-        assert!(err.starts_with("s.toml: output_rate: 2000 Hz must divide"), "{err}");
+        assert!(err.starts_with("s.toml:1: output_rate: 2000 Hz must divide"), "{err}");
+    }
+
+    #[test]
+    fn a_checks_message_names_its_key_path() {
+        let path = |message: &str| key_named_by(message);
+        assert_eq!(path("duration: 0 s ...").as_deref(), Some("duration"));
+        assert_eq!(path("[motion] speed_kmh: must not be negative").as_deref(), Some("motion.speed_kmh"));
+        assert_eq!(path("[terrain]: give only one of class, gd0, rms").as_deref(), Some("terrain"));
+        let radius = "[[terrain.obstacles]] #3 (half_round) radius: must be positive, got -1";
+        assert_eq!(path(radius).as_deref(), Some("terrain.obstacles[2].radius"));
+        let kind = "[[terrain.obstacles]] #1 type: expected one of half_round, ditch, got 'x'";
+        assert_eq!(path(kind).as_deref(), Some("terrain.obstacles[0].type"));
+        let whole = "[[events]] #2 (fire): needs at";
+        assert_eq!(path(whole).as_deref(), Some("events[1]"));
+        // no key where the message starts otherwise
+        assert_eq!(path("the course is too long"), None);
+        assert_eq!(path("[[events]] #0 (fire) at: ..."), None);
+    }
+
+    #[test]
+    fn every_check_names_the_line_of_the_key_at_fault() {
+        let cases = [
+            (format!("{MINIMAL}mass = -3\n"), 4, "[vehicle] mass:"),
+            (format!("output_rate = 300\n{MINIMAL}"), 1, "output_rate:"),
+            (format!("dt = 0.5\n{MINIMAL}"), 1, "dt:"),
+            (format!("{MINIMAL}[motion]\nspeed_kmh = -15\n"), 5, "[motion] speed_kmh:"),
+            (format!("{MINIMAL}[terrain]\ntype = \"iso8608\"\nclass = \"D\"\ngd0 = 1e-6\n"), 4, "[terrain]:"),
+            (
+                format!("{MINIMAL}[[terrain.obstacles]]\ntype = \"step\"\nat = 5\nheight = 0.1\n[[terrain.obstacles]]\ntype = \"half_round\"\nat = 9\nradius = -0.15\n"),
+                11,
+                "[[terrain.obstacles]] #2 (half_round) radius:",
+            ),
+            (format!("{MINIMAL}[[events]]\ntype = \"fire\"\nat = 1\n[[events]]\ntype = \"fire\"\nat = 9\n"), 9, "[[events]] #2 (fire) at:"),
+            (format!("{MINIMAL}[comfort]\ndaily_exposure_h = 30\n"), 5, "[comfort] daily_exposure_h:"),
+        ];
+        for (text, line, message) in cases {
+            let err = load(&text).unwrap_err();
+            assert!(err.starts_with(&format!("s.toml:{line}: {message}")), "{err}, for\n{text}");
+        }
     }
 
     #[test]
@@ -1097,7 +1168,7 @@ mod tests {
         assert!(err.starts_with("s.toml:1: duration: 36000 s at up to 120 km/h needs a course of"), "{err}");
         let err = load(&format!("{MINIMAL}[[terrain.obstacles]]\ntype = \"step\"\nat = 1e300\nheight = 1\n"))
             .unwrap_err();
-        assert!(err.starts_with("s.toml: [[terrain.obstacles]] #1 (step) at: 1e300 m is beyond"), "{err}");
+        assert!(err.starts_with("s.toml:6: [[terrain.obstacles]] #1 (step) at: 1e300 m is beyond"), "{err}");
         // the bounds themselves are fine
         assert!(load("duration = 2\ndt = 1e-5\noutput_rate = 100\n[vehicle]\npreset = \"mbt\"\n[motion]\nspeed_kmh = 150\n").is_ok());
     }
