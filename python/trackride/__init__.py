@@ -69,7 +69,7 @@ class _Source:
             self.kind, self.payload, self.name, self.base_dir = "builtin", "", "", cwd
         elif isinstance(source, Mapping):
             text = _native.dict_to_toml(dict(source))
-            self.kind, self.payload, self.name, self.base_dir = "text", text, "<dict>", cwd
+            self.kind, self.payload, self.name, self.base_dir = "text", text, _native.DICT_NAME, cwd
         elif isinstance(source, os.PathLike):
             self.kind, self.payload, self.name, self.base_dir = "file", os.fspath(source), "", cwd
         elif isinstance(source, str):
@@ -246,7 +246,8 @@ def run(scenario: Any = None, *, timeseries: bool = True) -> RunResult:
     """Runs a scenario, as ``trackride run`` does, and returns its :class:`RunResult`.
 
     ``scenario`` is a path (``str`` or ``os.PathLike``), TOML text, a dict of tables (as the TOML
-    file would hold them; it is loaded as a file named ``<dict>``), a :class:`Scenario`, or
+    file would hold them; messages call it ``<dict>`` and name its table and key, without the
+    lines of the TOML it is written out as), a :class:`Scenario`, or
     ``None`` for the built-in default. ``timeseries=False`` keeps no timeseries (the summary is
     the same). Bad input raises :class:`ScenarioError`, a failed run :class:`RunError`, both with
     the CLI's one-line message. The GIL is released while the model runs.

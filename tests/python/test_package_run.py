@@ -6,6 +6,7 @@ import csv
 import json
 import os
 import pickle
+import re
 import signal
 import threading
 import time
@@ -116,9 +117,13 @@ def test_bad_input_names_the_key(cli, tmp_path):
     with pytest.raises(trackride.ScenarioError) as err:
         trackride.run(bad.read_text())
     assert str(err.value).startswith("<string>:") and "sped" in str(err.value)
+    # a dict has no lines: the message is the file's without its line number
     with pytest.raises(trackride.ScenarioError) as err:
         trackride.run({"duration": 2.0, "motion": {"speed_kmh": 10.0, "sped": 3}})
-    assert str(err.value).startswith("<dict>") and "sped" in str(err.value)
+    assert str(err.value) == re.sub(r"^.*?:\d+: ", "<dict>: ", message)
+    with pytest.raises(trackride.ScenarioError) as err:
+        trackride.run({**SCENARIO_DICT, "motion": {"speed_kmh": -15.0}})
+    assert str(err.value) == "<dict>: [motion] speed_kmh: must not be negative, got -15"
     with pytest.raises(ValueError, match="cannot read"):
         trackride.run(tmp_path / "missing.toml")
     with pytest.raises(trackride.ScenarioError, match="motion.speed_kmh: None"):

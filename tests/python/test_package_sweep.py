@@ -7,6 +7,7 @@ import itertools
 import json
 import multiprocessing
 import pickle
+import tomllib
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -157,6 +158,15 @@ def test_outcomes_gathered_elsewhere_make_the_table(local_table):
     assert spec.varied == list(GRID)
 
 
+def test_a_spec_as_dicts_varies_its_keys_in_the_dicts_order():
+    # GRID's keys are not in alphabetical order: the dict's order is the file's
+    as_dicts = tomllib.loads(SPEC)
+    assert list(as_dicts["grid"]) == list(GRID) != sorted(GRID)
+    assert trackride.SweepSpec(as_dicts).varied == list(GRID)
+    from_text = [r.values for r in trackride.sweep_runs(SPEC)]
+    assert [r.values for r in trackride.sweep_runs(as_dicts)] == from_text
+
+
 def test_the_rows_of_trackride_sweep(cli, tmp_path, local_table):
     if cli("sweep", "--help").returncode != 0:
         pytest.skip("this trackride has no sweep subcommand")
@@ -193,6 +203,10 @@ def test_a_bad_key_path_names_the_spec_line_and_key(cli, tmp_path):
     with pytest.raises(trackride.ScenarioError) as err:
         trackride.sweep(bad)
     assert str(err.value).startswith("<string>:2: [grid] motion.speed_kph"), str(err.value)
+    # the same spec as dicts: the same message, without the line of TOML the user never wrote
+    with pytest.raises(trackride.ScenarioError) as from_dict:
+        trackride.sweep(tomllib.loads(bad))
+    assert str(from_dict.value) == str(err.value).replace("<string>:2:", "<dict>:")
     if cli("sweep", "--help").returncode == 0:
         spec = tmp_path / "bad.toml"
         spec.write_text(bad)

@@ -17,6 +17,7 @@ use scenario::reports::{self, ComfortOptions, SeatRecord};
 use scenario::sweep::{self, Column, Kind, Outcome, Run, Spec};
 use scenario::{ColumnRecorder, Loaded, SampleSink, Session};
 use serde_json::Value;
+use toml_edit::{Array, ArrayOfTables, DocumentMut, Item, Table, Value as TomlValue};
 
 pyo3::create_exception!(
     trackride,
@@ -30,6 +31,28 @@ pyo3::create_exception!(
     PyRuntimeError,
     "A run that failed while stepping (divergence, non-finite output; the CLI's exit code 1)."
 );
+
+/// What a scenario or sweep spec given as nested dicts is called in messages.
+const DICT_NAME: &str = "<dict>";
+
+/// A message about a source given as dicts, without the line: the lines are those of the TOML the
+/// dicts were written out as, which the user never sees, and every message that names a line
+/// names the table and key after it.
+fn without_dict_lines(name: &str, err: scenario::Error) -> scenario::Error {
+    let scenario::Error::Invalid(message) = &err else { return err };
+    if name != DICT_NAME {
+        return err;
+    }
+    let line_and_rest = message.strip_prefix(name).and_then(|rest| rest.strip_prefix(':'));
+    let rest = line_and_rest.and_then(|after| {
+        let digits = after.len() - after.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        after[digits..].strip_prefix(':').filter(|_| digits > 0)
+    });
+    match rest {
+        Some(rest) => scenario::Error::invalid(format!("{name}:{rest}")),
+        None => err,
+    }
+}
 
 /// The Python exception for a scenario-crate error.
 fn py_err(err: scenario::Error) -> PyErr {
@@ -68,65 +91,78 @@ fn json_to_py<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>
     })
 }
 
-/// A Python value as TOML: dicts are tables, lists and tuples arrays; `path` (the key path so
-/// far) names the value in errors.
-fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
-    let at = |what: &str| {
-        let key = if path.is_empty() { "scenario" } else { path };
-        ScenarioError::new_err(format!("<dict>: {key}: {what}"))
-    };
+/// A Python value as TOML: dicts are tables (lists of dicts arrays of tables), lists and tuples
+/// arrays; `path` (the key path so far) names the value in errors. Tables keep the dicts' order,
+/// which is the order a sweep spec's keys vary in, as a file's lines are.
+fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Item> {
+    let at = |what: &str| dict_error(path, what);
+    let scalar = |v: TomlValue| Ok(Item::Value(v));
     if value.is_instance_of::<PyBool>() {
-        return Ok(toml::Value::Boolean(value.extract()?));
+        return scalar(value.extract::<bool>()?.into());
     }
     if value.is_instance_of::<PyInt>() {
         let i: i64 = value.extract().map_err(|_| at("integer out of range"))?;
-        return Ok(toml::Value::Integer(i));
+        return scalar(i.into());
     }
     if value.is_instance_of::<PyFloat>() {
-        return Ok(toml::Value::Float(value.extract()?));
+        return scalar(value.extract::<f64>()?.into());
     }
     if value.is_instance_of::<PyString>() {
-        return Ok(toml::Value::String(value.extract()?));
+        return scalar(value.extract::<String>()?.into());
     }
     if let Ok(dict) = value.cast::<PyDict>() {
-        let mut table = toml::Table::new();
-        for (key, item) in dict.iter() {
-            let key: String = key.extract().map_err(|_| {
-                at(&format!(
-                    "key {} is not a string",
-                    key.repr().map_or_else(|_| "?".to_string(), |r| r.to_string())
-                ))
-            })?;
-            let inner = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
-            table.insert(key, py_to_toml(&item, &inner)?);
-        }
-        return Ok(toml::Value::Table(table));
+        return Ok(Item::Table(py_to_table(dict, path)?));
     }
     if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
-        let values = items
+        let items = items
             .iter()
             .enumerate()
             .map(|(i, item)| py_to_toml(item, &format!("{path}[{i}]")))
-            .collect::<PyResult<_>>()?;
-        return Ok(toml::Value::Array(values));
+            .collect::<PyResult<Vec<Item>>>()?;
+        if !items.is_empty() && items.iter().all(Item::is_table) {
+            let tables = items.into_iter().filter_map(|item| item.into_table().ok());
+            return Ok(Item::ArrayOfTables(tables.collect::<ArrayOfTables>()));
+        }
+        // a table inside a mixed list is written inline
+        let values = items.into_iter().filter_map(|item| item.into_value().ok());
+        return scalar(TomlValue::Array(values.collect::<Array>()));
     }
     if value.is_none() {
         return Err(at("None has no TOML form (leave the key out for its default)"));
     }
     // numpy scalars and other numbers
     if let Ok(f) = value.extract::<f64>() {
-        return Ok(toml::Value::Float(f));
+        return scalar(f.into());
     }
     let type_name = value.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
     Err(at(&format!("a {type_name} has no TOML form (use numbers, strings, booleans, lists and dicts)")))
 }
 
+/// Bad input in a dict, at key path `path` (the whole scenario at the top).
+fn dict_error(path: &str, what: &str) -> PyErr {
+    let key = if path.is_empty() { "scenario" } else { path };
+    ScenarioError::new_err(format!("{DICT_NAME}: {key}: {what}"))
+}
+
+/// A dict as a TOML table, in the dict's order.
+fn py_to_table(dict: &Bound<'_, PyDict>, path: &str) -> PyResult<Table> {
+    let mut table = Table::new();
+    for (key, item) in dict.iter() {
+        let key: String = key.extract().map_err(|_| {
+            let key = key.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+            dict_error(path, &format!("key {key} is not a string"))
+        })?;
+        let inner = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+        table.insert(&key, py_to_toml(&item, &inner)?);
+    }
+    Ok(table)
+}
+
 /// A scenario or sweep spec given as nested dicts, as TOML text.
 #[pyfunction]
 fn dict_to_toml(mapping: &Bound<'_, PyDict>) -> PyResult<String> {
-    let value = py_to_toml(mapping.as_any(), "")?;
-    toml::to_string(&value).map_err(|e| ScenarioError::new_err(format!("<dict>: {e}")))
+    Ok(DocumentMut::from(py_to_table(mapping, "")?).to_string())
 }
 
 fn samples(array: &PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
@@ -213,7 +249,9 @@ fn load(kind: &str, payload: &str, name: &str, base_dir: &str) -> scenario::Resu
     match kind {
         "builtin" => Loaded::builtin(),
         "file" => Loaded::from_file(Path::new(payload)),
-        "text" => Loaded::from_text(name, payload, PathBuf::from(base_dir)),
+        "text" => {
+            Loaded::from_text(name, payload, PathBuf::from(base_dir)).map_err(|e| without_dict_lines(name, e))
+        }
         other => Err(scenario::Error::invalid(format!("scenario: unknown source kind '{other}'"))),
     }
 }
@@ -390,12 +428,14 @@ impl SweepPlan {
         py.detach(|| -> scenario::Result<Self> {
             let spec = match kind {
                 "file" => Spec::from_file(Path::new(payload))?,
-                "text" => Spec::from_text(name, payload, PathBuf::from(base_dir))?,
+                "text" => Spec::from_text(name, payload, PathBuf::from(base_dir))
+                    .map_err(|e| without_dict_lines(name, e))?,
                 other => {
                     return Err(scenario::Error::invalid(format!("spec: unknown source kind '{other}'")))
                 }
             };
-            Ok(Self { varied: spec.varied(), kinds: spec.varied_kinds(), runs: spec.runs()? })
+            let runs = spec.runs().map_err(|e| without_dict_lines(name, e))?;
+            Ok(Self { varied: spec.varied(), kinds: spec.varied_kinds(), runs })
         })
         .map_err(py_err)
     }
@@ -493,6 +533,7 @@ fn _trackride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("RunError", py.get_type::<RunError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("DICT_NAME", DICT_NAME)?;
     m.add_function(wrap_pyfunction!(dict_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
