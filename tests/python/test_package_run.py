@@ -97,6 +97,9 @@ def test_a_path_text_and_dict_give_the_same_run(scenario_file):
     assert from_dict.summary.pop("scenario_file") == "<dict>"
     assert from_text.summary == from_file.summary
     assert from_dict.summary == from_file.summary
+    # numpy numbers are the numbers they hold: an integer seed, float times
+    numpy_values = {**SCENARIO_DICT, "seed": np.int64(7), "duration": np.float32(4.0), "dt": np.float64(0.001)}
+    assert trackride.run(numpy_values, timeseries=False).summary == {**from_dict.summary, "scenario_file": "<dict>"}
     # and another scenario gives another summary, so equality means something
     faster = dict(SCENARIO_DICT, motion={"speed_kmh": 35.0})
     faster = trackride.run(faster, timeseries=False).summary

@@ -9,6 +9,7 @@ import multiprocessing
 import pickle
 import tomllib
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
@@ -165,6 +166,9 @@ def test_a_spec_as_dicts_varies_its_keys_in_the_dicts_order():
     assert trackride.SweepSpec(as_dicts).varied == list(GRID)
     from_text = [r.values for r in trackride.sweep_runs(SPEC)]
     assert [r.values for r in trackride.sweep_runs(as_dicts)] == from_text
+    # numpy arrays are the lists they hold, numpy integers integers
+    grid = {"motion.speed_kmh": np.linspace(10.0, 30.0, 3), "terrain.class": np.array(["C", "D"]), "seed": np.arange(1, 3)}
+    assert [r.values for r in trackride.sweep_runs({**as_dicts, "grid": grid})] == from_text
 
 
 def test_the_rows_of_trackride_sweep(cli, tmp_path, local_table):

@@ -91,8 +91,8 @@ fn json_to_py<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>
     })
 }
 
-/// A Python value as TOML: dicts are tables (lists of dicts arrays of tables), lists and tuples
-/// arrays; `path` (the key path so far) names the value in errors. Tables keep the dicts' order,
+/// A Python value as TOML: dicts are tables (lists of dicts arrays of tables), lists, tuples and
+/// numpy arrays arrays; `path` (the key path so far) names the value in errors. Tables keep the dicts' order,
 /// which is the order a sweep spec's keys vary in, as a file's lines are.
 fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Item> {
     let at = |what: &str| dict_error(path, what);
@@ -131,7 +131,15 @@ fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Item> {
     if value.is_none() {
         return Err(at("None has no TOML form (leave the key out for its default)"));
     }
-    // numpy scalars and other numbers
+    // numpy arrays (`np.linspace` for a grid) as the lists they hold
+    if value.hasattr("tolist")? && value.hasattr("ndim")? {
+        return py_to_toml(&value.call_method0("tolist")?, path);
+    }
+    // numpy integers are integers (`__index__`), other numbers floats
+    if value.hasattr("__index__")? {
+        let i: i64 = value.extract().map_err(|_| at("integer out of range"))?;
+        return scalar(i.into());
+    }
     if let Ok(f) = value.extract::<f64>() {
         return scalar(f.into());
     }
