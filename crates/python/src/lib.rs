@@ -91,9 +91,10 @@ fn json_to_py<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>
     })
 }
 
-/// A Python value as TOML: dicts are tables (lists of dicts arrays of tables), lists, tuples and
-/// numpy arrays arrays; `path` (the key path so far) names the value in errors. Tables keep the dicts' order,
-/// which is the order a sweep spec's keys vary in, as a file's lines are.
+/// A Python value as TOML: a dict is a table (a list of dicts an array of tables), a list, a
+/// tuple or a numpy array an array; `path` (the key path so far) names the value in errors.
+/// Tables keep the dicts' order, which is the order a sweep spec's keys vary in, as a file's
+/// lines are.
 fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Item> {
     let at = |what: &str| dict_error(path, what);
     let scalar = |v: TomlValue| Ok(Item::Value(v));
