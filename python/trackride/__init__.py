@@ -246,8 +246,8 @@ def run(scenario: Any = None, *, timeseries: bool = True) -> RunResult:
     """Runs a scenario, as ``trackride run`` does, and returns its :class:`RunResult`.
 
     ``scenario`` is a path (``str`` or ``os.PathLike``), TOML text, a dict of tables (as the TOML
-    file would hold them, numpy arrays and numbers standing for lists and numbers; messages call
-    it ``<dict>`` and name its table and key), a :class:`Scenario`, or
+    file would hold them, numpy arrays and numbers standing for lists and numbers, paths for
+    their text; messages call it ``<dict>`` and name its table and key), a :class:`Scenario`, or
     ``None`` for the built-in default. ``timeseries=False`` keeps no timeseries (the summary is
     the same). Bad input raises :class:`ScenarioError`, a failed run :class:`RunError`, both with
     the CLI's one-line message. The GIL is released while the model runs.

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import trackride
+from conftest import REPO
 
 SCENARIO = """\
 duration = 4.0
@@ -104,6 +105,14 @@ def test_a_path_text_and_dict_give_the_same_run(scenario_file):
     faster = dict(SCENARIO_DICT, motion={"speed_kmh": 35.0})
     faster = trackride.run(faster, timeseries=False).summary
     assert faster.pop("scenario_file") == "<dict>" and faster != from_file.summary
+
+
+def test_a_path_in_a_dict_is_its_text():
+    crg = REPO / "crates/terrain/tests/data/crg/handmade_circle.crg"
+    road = {"duration": 2.0, "output_rate": 50.0, "vehicle": {"preset": "m113"}, "motion": {"speed_kmh": 18.0}}
+    on = [{**road, "terrain": {"type": "crg", "path": path}} for path in (crg, str(crg))]
+    from_path, from_text = (trackride.run(scenario, timeseries=False).summary for scenario in on)
+    assert from_path == from_text and from_path["seat"]["driver_ay"]["std"] > 0.0  # it steers round the circle
 
 
 def test_bad_input_names_the_key(cli, tmp_path):

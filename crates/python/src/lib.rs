@@ -92,7 +92,7 @@ fn json_to_py<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>
 }
 
 /// A Python value as TOML: a dict is a table (a list of dicts an array of tables), a list, a
-/// tuple or a numpy array an array; `path` (the key path so far) names the value in errors.
+/// tuple or a numpy array an array, a path its text; `path` (the key path so far) names the value in errors.
 /// Tables keep the dicts' order, which is the order a sweep spec's keys vary in, as a file's
 /// lines are.
 fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Item> {
@@ -131,6 +131,10 @@ fn py_to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Item> {
     }
     if value.is_none() {
         return Err(at("None has no TOML form (leave the key out for its default)"));
+    }
+    // paths (`pathlib.Path` for a vehicle or terrain file) as their text
+    if value.hasattr("__fspath__")? {
+        return py_to_toml(&value.call_method0("__fspath__")?, path);
     }
     // numpy arrays (`np.linspace` for a grid) as the lists they hold
     if value.hasattr("tolist")? && value.hasattr("ndim")? {
