@@ -383,9 +383,8 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
 /// Along the path nothing but the speed controller then holds the hull on flat ground, so the surge
 /// mode is the controller's own closed form, x'' = −k_v·x' − k_s·x: ω_n = √k_s and ζ = k_v/(2√k_s),
 /// for both presets, critically damped as the controller is, not listed as swinging. Wheels resting
-/// in the joints' dips would hold the hull along the path as a
-/// groove does and stiffen it (the `m113`'s surge came out at 0.18 or 0.24 Hz so, by where its wheels
-/// sat in them, not at 0.16 Hz).
+/// in the joints' dips would hold the hull along the path as a groove does and stiffen it (the
+/// `m113`'s surge came out at 0.18 or 0.24 Hz so, by where its wheels sat in them, not at 0.16 Hz).
 #[test]
 fn the_modes_take_the_track_smooth() {
     use vehicle::simulation::{POSITION_GAIN, SPEED_GAIN};

@@ -59,6 +59,7 @@
 use numerics::lanes::{Lane, LaneMask, Lanes, LANES};
 use numerics::smooth_step::smooth_step;
 
+use super::grid_lanes::GridLanes;
 use crate::params::MAX_WHEELS;
 
 /// The ground-run spans of both tracks that can meet the ground, and their peaks' tables.
@@ -82,12 +83,9 @@ pub(crate) struct GroundRun {
     half_shoe: f64,
     /// 1/m, over how far a peak's rise above the chord between the ground under its wheels.
     inv_full_rise: f64,
-    /// Per wheel, its span's peaks' grid ([`terrain::SpanPeaks::grid`]): where it starts (m), the
-    /// samples per metre (1/m) and the end of its entries (in entries; 0 without a span, so that no
-    /// place falls in it).
-    peaks_s0: [f64; MAX_WHEELS],
-    per_metre: [f64; MAX_WHEELS],
-    peaks_last: [f64; MAX_WHEELS],
+    /// Per wheel, its span's peaks' grid ([`terrain::SpanPeaks::grid`], in entries; an empty
+    /// range without a span, so that no place falls in it).
+    grids: GridLanes,
     count: usize,
 }
 
@@ -241,9 +239,7 @@ impl GroundRun {
             rolling_radius: [0.0; MAX_WHEELS],
             half_shoe: 0.5 * shoe_thickness,
             inv_full_rise: 1.0 / full_rise,
-            peaks_s0: [0.0; MAX_WHEELS],
-            per_metre: [0.0; MAX_WHEELS],
-            peaks_last: [0.0; MAX_WHEELS],
+            grids: GridLanes::at_zero(0.0),
             count: wheels.len(),
         };
         let mut tables: Vec<(usize, f64)> = Vec::new();
@@ -262,8 +258,7 @@ impl GroundRun {
                 tables.len() - 1
             });
             run.span_behind[i] = Some(k);
-            let grid = run.peaks[k].grid();
-            (run.peaks_s0[i], run.per_metre[i], run.peaks_last[i]) = (grid.s0, grid.inv_ds, grid.last);
+            run.grids.set(i, run.peaks[k].grid());
         }
         let mut bases = Vec::new();
         for table in &run.peaks {
@@ -355,9 +350,8 @@ impl GroundRun {
             // each span's entry found on the lanes as `SpanPeaks::interval` finds it, gathered
             // wheel by wheel and interpolated on the lanes as `SpanPeaks::at` does; a lane without
             // a span (a padding lane too) gets none, −∞ high
-            let per_metre = ld(&self.per_metre);
-            let x = terrain::CellGrid::coordinate_of(ld(wheels.s), ld(&self.peaks_s0), per_metre);
-            let on_entries = x.ge(zero).and(x.lt(ld(&self.peaks_last)));
+            let per_metre = ld(self.grids.per_metre());
+            let (x, on_entries) = self.grids.locate(token, at, ld(wheels.s));
             let (_, fraction) = x.whole_and_fraction();
             let between = on_entries.select(fraction, zero);
             // its index among all tables' entries, 0 (none) off them: x − (x − ⌊x⌋) is ⌊x⌋ exactly

@@ -4,6 +4,7 @@
 //! tensioner and the drive sprocket.
 
 pub(crate) mod belt_lanes;
+pub(crate) mod grid_lanes;
 pub(crate) mod ground_run;
 pub mod idler;
 pub mod road_wheel_station;

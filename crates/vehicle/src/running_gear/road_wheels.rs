@@ -17,6 +17,7 @@
 use nalgebra::Matrix3;
 use numerics::lanes::{LaneMask, Lanes, LANES};
 
+use super::grid_lanes::GridLanes;
 use super::road_wheel_station::RoadWheelStationParams;
 use super::track_contact::{ContactSums, TrackParams};
 use crate::params::{GRAVITY, MAX_WHEELS};
@@ -105,11 +106,9 @@ pub(crate) struct RoadWheels {
     /// rad, each arm's angle in the run's static equilibrium, from which travel and
     /// [`ARM_SWING_LIMIT`] count.
     equilibrium_angle: [f64; MAX_WHEELS],
-    /// Each wheel's rolling envelope's cells ([`terrain::CellGrid`]); before it is set a wheel
-    /// has an empty range (`last` 0), a padding lane a range that always holds it.
-    grid_s0: [f64; MAX_WHEELS],
-    grid_inv_ds: [f64; MAX_WHEELS],
-    grid_last: [f64; MAX_WHEELS],
+    /// Each wheel's rolling envelope's cells; before it is set a wheel has an empty range, a
+    /// padding lane a range that always holds it.
+    grids: GridLanes,
     /// Each wheel's rolling envelope, an index into the model's envelopes.
     ground_of: [usize; MAX_WHEELS],
 }
@@ -254,9 +253,7 @@ impl RoadWheels {
             presence: z,
             equilibrium_angle: z,
             // padding lanes sit at cell 0 of a one-cell range (their s is the hull's, finite)
-            grid_s0: z,
-            grid_inv_ds: z,
-            grid_last: [1.0; MAX_WHEELS],
+            grids: GridLanes::at_zero(1.0),
             ground_of: [0; MAX_WHEELS],
         };
         for (i, (s, pivot, theta_free, unsprung_mass)) in stations.iter().enumerate() {
@@ -290,7 +287,7 @@ impl RoadWheels {
             w.inv_shoe_pitch[i] = 1.0 / track.shoe_pitch;
             w.inv_unsprung_mass[i] = 1.0 / unsprung_mass;
             w.presence[i] = 1.0;
-            w.grid_last[i] = 0.0;
+            w.grids.set_empty(i);
         }
         w
     }
@@ -320,10 +317,8 @@ impl RoadWheels {
     pub fn set_envelope(&mut self, i: usize, ground: usize, grid: terrain::CellGrid) {
         assert!(i < self.count, "no road wheel {i}");
         self.ground_of[i] = ground;
-        self.grid_s0[i] = grid.s0;
-        self.grid_inv_ds[i] = grid.inv_ds;
         // the lanes find cells as i32: beyond, the scalar look-up
-        self.grid_last[i] = grid.last.min(i32::MAX as f64);
+        self.grids.set(i, grid);
     }
 
     /// Lane groups holding the wheels.
@@ -411,8 +406,8 @@ impl RoadWheels {
             y.store(&mut out.rw_y, at);
             let s_wheel = x * hull.ex + hull.s + y * hull.ey;
             s_wheel.store(&mut out.s_wheel, at);
-            let u = terrain::CellGrid::coordinate_of(s_wheel, ld(&self.grid_s0), ld(&self.grid_inv_ds));
-            checks.on_grids &= u.ge(V::splat(token, 0.0)).and(u.lt(ld(&self.grid_last))).all();
+            let (u, on_grid) = self.grids.locate(token, at, s_wheel);
+            checks.on_grids &= on_grid.all();
             let (cell, fraction) = u.whole_and_fraction();
             out.cell[at..at + LANES].copy_from_slice(&cell);
             fraction.store(&mut out.cell_fraction, at);
@@ -471,7 +466,7 @@ impl RoadWheels {
             let (height, slope) = terrain::RollingEnvelope::height_and_slope(
                 coefficients,
                 ld(&arm.cell_fraction),
-                ld(&self.grid_inv_ds),
+                ld(self.grids.per_metre()),
             );
             let (dip, dip_slope) = self.joint_dip(token, at, ld(&arm.s_wheel));
             (height - ld(&self.wheel_radius) - dip).store(ground_z, at);
