@@ -36,21 +36,12 @@ pyo3::create_exception!(
 const DICT_NAME: &str = "<dict>";
 
 /// A message about a source given as dicts, without the line: the lines are those of the TOML the
-/// dicts were written out as, which the user never sees, and every message that names a line
-/// names the table and key after it.
+/// dicts were written out as, which the user never sees.
 fn without_dict_lines(name: &str, err: scenario::Error) -> scenario::Error {
-    let scenario::Error::Invalid(message) = &err else { return err };
-    if name != DICT_NAME {
-        return err;
-    }
-    let line_and_rest = message.strip_prefix(name).and_then(|rest| rest.strip_prefix(':'));
-    let rest = line_and_rest.and_then(|after| {
-        let digits = after.len() - after.trim_start_matches(|c: char| c.is_ascii_digit()).len();
-        after[digits..].strip_prefix(':').filter(|_| digits > 0)
-    });
-    match rest {
-        Some(rest) => scenario::Error::invalid(format!("{name}:{rest}")),
-        None => err,
+    if name == DICT_NAME {
+        err.without_line(name)
+    } else {
+        err
     }
 }
 
