@@ -3,10 +3,10 @@
 //! magnitudes from 1e-4 to 1e15, `LowerExp` outside), so a file is identical between runs and
 //! reads back exactly.
 //!
-//! The digits come from Ryū (the `ryu` crate), which finds the same shortest, closest digit string
-//! as the standard library's Grisu-with-Dragon fallback (but for exact ties, see the tests) at a
-//! fraction of its cost: the formatting
-//! machinery of `core::fmt` spent about 800 instructions a value, most of a default run's time.
+//! The digits come from Żmij (the `zmij` crate, a Schubfach descendant), which finds the same
+//! shortest, closest digit string as the standard library's Grisu-with-Dragon fallback (but for
+//! exact ties, see the tests) at a fraction of its cost: the formatting machinery of `core::fmt`
+//! spent about 800 instructions a value, most of a default run's time, and Ryū about 250.
 
 /// Appends `v` in the shortest form that reads back to the same `f64` (see the module docs);
 /// zero of either sign is `0`.
@@ -20,17 +20,25 @@ pub fn write_number(out: &mut String, v: f64) {
         let _ = write!(out, "{v}");
         return;
     }
-    let mut buffer = ryu::Buffer::new();
+    let mut buffer = zmij::Buffer::new();
     let shortest = buffer.format_finite(v);
     let plain = (1e-4..1e15).contains(&v.abs());
-    // Ryū lays out as wanted but for the integers' `.0` and the bands 1e-5..1e-4 and 1e15..1e16,
-    // which it writes plain; only those are taken apart and laid out again.
-    // Ryū writes plain exactly when its shortest digits d have 1e-5 ≤ d < 1e16, which is when
+    // Żmij lays out as wanted but for the integers' `.0`, the `+` of positive exponents and the
+    // bands 1e-5..1e-4 and 1e15..1e16, which it writes plain; only those bands are taken apart
+    // and laid out again.
+    // Żmij writes plain exactly when its shortest digits d have 1e-5 ≤ d < 1e16, which is when
     // 1e-5 ≤ |v| < 1e16: 1e16 is a double, and 1e-5 lies inside the nearest double's rounding
     // interval, so no other double's shortest digits reach either bound from the other side
-    let ryu_plain = (1e-5..1e16).contains(&v.abs());
-    if plain == ryu_plain {
-        out.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
+    let zmij_plain = (1e-5..1e16).contains(&v.abs());
+    if plain == zmij_plain {
+        if v.abs() >= 1e16 {
+            // `d.ddde+N`: the exponent's sign is the one byte dropped
+            let plus = shortest.bytes().position(|b| b == b'+').unwrap_or(shortest.len());
+            out.push_str(&shortest[..plus]);
+            out.push_str(shortest.get(plus + 1..).unwrap_or(""));
+        } else {
+            out.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
+        }
         return;
     }
     let (digits, point) = Digits::parse(shortest);
@@ -51,12 +59,12 @@ struct Digits {
 }
 
 impl Digits {
-    /// Splits Ryū's text (`1.25e-7`, `0.001`, `12.5`, `3.0`, `1e16`, with or without a sign) into
+    /// Splits Żmij's text (`1.25e-7`, `0.001`, `12.5`, `3.0`, `1e+16`, with or without a sign) into
     /// its digits and the decimal point's position: the value is `0.d₁d₂… × 10^point`.
     fn parse(text: &str) -> (Self, i32) {
         let text = text.trim_start_matches('-');
         let (mantissa, exponent) = match text.split_once('e') {
-            Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+            Some((m, e)) => (m, e.trim_start_matches('+').parse::<i32>().unwrap_or(0)),
             None => (text, 0),
         };
         let (whole, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
@@ -108,14 +116,24 @@ impl Digits {
 
     /// `d.ddde-7` or `de16`.
     fn write_exponent(&self, out: &mut String, point: i32) {
-        use std::fmt::Write as _;
         let digits = self.as_str();
         out.push_str(&digits[..1]);
         if digits.len() > 1 {
             out.push('.');
             out.push_str(&digits[1..]);
         }
-        let _ = write!(out, "e{}", point - 1);
+        let exponent = point - 1;
+        out.push('e');
+        if exponent < 0 {
+            out.push('-');
+        }
+        // a double's decimal exponent has at most three digits
+        let magnitude = exponent.unsigned_abs();
+        for (place, always) in [(100, false), (10, false), (1, true)] {
+            if always || magnitude >= place {
+                out.push(char::from(b'0' + (magnitude / place % 10) as u8));
+            }
+        }
     }
 }
 
@@ -135,7 +153,7 @@ mod tests {
         }
     }
 
-    fn by_ryu(v: f64) -> String {
+    fn ours(v: f64) -> String {
         let mut s = String::new();
         write_number(&mut s, v);
         s
@@ -144,7 +162,7 @@ mod tests {
     #[test]
     fn numbers_round_trip_and_stay_short() {
         for v in [0.0, -0.0, 1.0, -2.5e-7, 9.81, 1e-4, 123456.789, 3e20, f64::MIN_POSITIVE, 1.0 / 3.0] {
-            let s = by_ryu(v);
+            let s = ours(v);
             assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
             assert!(s.len() <= 24, "{s}");
         }
@@ -179,17 +197,17 @@ mod tests {
             f64::NAN,
         ];
         for v in edges {
-            assert_eq!(by_ryu(v), by_std(v), "{v:?}");
-            assert_eq!(by_ryu(-v), by_std(-v), "{:?}", -v);
+            assert_eq!(ours(v), by_std(v), "{v:?}");
+            assert_eq!(ours(-v), by_std(-v), "{:?}", -v);
         }
     }
 
     /// `v` written as the standard library writes it, or, where the exact value lies half way
-    /// between two shortest decimals (755400863784801.25: .2 or .3), the other one of them: Ryū
+    /// between two shortest decimals (755400863784801.25: .2 or .3), the other one of them: Żmij
     /// (like Python's `repr`) takes the even digit, the standard library rounds half up. Either
     /// reads back to `v`.
     fn assert_same_or_tie(v: f64) {
-        let (ours, std) = (by_ryu(v), by_std(v));
+        let (ours, std) = (ours(v), by_std(v));
         if ours == std {
             return;
         }
