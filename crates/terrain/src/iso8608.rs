@@ -258,15 +258,22 @@ impl RandomProfile {
             Roughness::Rms { definition: RmsDefinition::Nrmm(band), .. } => Some(band),
             _ => None,
         };
-        let coherency = CoherencyTable::new(waviness);
-
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let lines = fft_len / 2 + 1;
-        let mut left = vec![Complex::new(0.0, 0.0); lines];
-        let mut right = vec![Complex::new(0.0, 0.0); lines];
         // Lines 1..M/2-1 only: DC and Nyquist must be real for a real inverse FFT.
         let first = ((self.band_low / dn).ceil() as usize).max(1);
         let last = ((self.band_high / dn).floor() as usize).min(lines - 2);
+        let coherency_argument = |k: usize| 2.0 * std::f64::consts::PI * (k as f64 * dn) * gauge;
+        let coherency = CoherencyTable::new(
+            waviness,
+            match self.correlation {
+                TrackCorrelation::Isotropic => Some((coherency_argument(first), coherency_argument(last))),
+                TrackCorrelation::Identical | TrackCorrelation::Independent => None,
+            },
+        );
+
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let mut left = vec![Complex::new(0.0, 0.0); lines];
+        let mut right = vec![Complex::new(0.0, 0.0); lines];
         for k in first..=last {
             let n = k as f64 * dn;
             // Inverse real FFT sums X_k·e^{iθ} + conj: a cosine of amplitude 2|X_k|.
@@ -279,7 +286,7 @@ impl RandomProfile {
                 TrackCorrelation::Identical => x1,
                 TrackCorrelation::Independent => unit_phasor(&mut rng) * half_amplitude,
                 TrackCorrelation::Isotropic => {
-                    let gamma = coherency.at(2.0 * std::f64::consts::PI * n * gauge);
+                    let gamma = coherency.at(coherency_argument(k));
                     let x2 = unit_phasor(&mut rng) * half_amplitude;
                     x1 * gamma + x2 * (1.0 - gamma * gamma).max(0.0).sqrt()
                 }
@@ -465,41 +472,71 @@ fn ln_gamma(x: f64) -> f64 {
 }
 
 /// γ(x) tabulated on a logarithmic grid of x = 2π·n·B, so synthesis does not evaluate a Bessel
-/// integral per spectral line. Linear in ln x with 200 points per decade: error < 1e-5.
+/// integral per spectral line. Linear in ln x with 200 points per decade: error < 1e-5. The grid's
+/// nodes are computed up front only where the synthesis will look (the small arguments, which the
+/// Bessel integral takes longest over, lie below a course's band); any other node is computed when
+/// asked for, to the same value, so a look-up does not depend on which nodes were computed first.
 struct CoherencyTable {
     nu: f64,
+    /// Index of the first node computed up front.
+    first: usize,
     values: Vec<f64>,
 }
 
 const TABLE_LOG10_MIN: f64 = -5.0;
 const TABLE_LOG10_MAX: f64 = 2.0;
 const TABLE_PER_DECADE: f64 = 200.0;
+/// Nodes of the grid, from 10^TABLE_LOG10_MIN to 10^TABLE_LOG10_MAX.
+const TABLE_NODES: usize = ((TABLE_LOG10_MAX - TABLE_LOG10_MIN) * TABLE_PER_DECADE) as usize + 1;
 
 impl CoherencyTable {
-    fn new(waviness: f64) -> Self {
+    /// The table for `waviness`, its nodes for arguments in `looked_up` (x from, x to) computed up
+    /// front (none without it).
+    fn new(waviness: f64, looked_up: Option<(f64, f64)>) -> Self {
         let nu = 0.5 * waviness;
-        let count = ((TABLE_LOG10_MAX - TABLE_LOG10_MIN) * TABLE_PER_DECADE) as usize + 1;
-        let values = (0..count)
-            .map(|i| matern(10f64.powf(TABLE_LOG10_MIN + i as f64 / TABLE_PER_DECADE), nu))
-            .collect();
-        Self { nu, values }
+        let (first, end) = match looked_up {
+            Some((from, to)) => {
+                let node = |x: f64| (Self::position(x).max(0.0) as usize).min(TABLE_NODES);
+                (node(from), (node(to) + 2).min(TABLE_NODES))
+            }
+            None => (0, 0),
+        };
+        let values = (first..end.max(first)).map(|i| Self::node_value(i, nu)).collect();
+        Self { nu, first, values }
+    }
+
+    /// x's place on the grid, in nodes from the first.
+    fn position(x: f64) -> f64 {
+        (x.log10() - TABLE_LOG10_MIN) * TABLE_PER_DECADE
+    }
+
+    fn node_value(i: usize, nu: f64) -> f64 {
+        matern(10f64.powf(TABLE_LOG10_MIN + i as f64 / TABLE_PER_DECADE), nu)
+    }
+
+    fn node(&self, i: usize) -> f64 {
+        match i.checked_sub(self.first).and_then(|k| self.values.get(k)) {
+            Some(&value) => value,
+            None => Self::node_value(i, self.nu),
+        }
     }
 
     fn at(&self, x: f64) -> f64 {
         if x <= 0.0 {
             return 1.0;
         }
-        let position = (x.log10() - TABLE_LOG10_MIN) * TABLE_PER_DECADE;
+        let position = Self::position(x);
         if position <= 0.0 {
             return matern(x, self.nu);
         }
         let i = position as usize;
-        if i + 1 >= self.values.len() {
+        if i + 1 >= TABLE_NODES {
             // x > 100: γ < x^ν·e^-x < 1e-38, zero to double precision for coherence purposes.
             return 0.0;
         }
         let f = position - i as f64;
-        self.values[i] + (self.values[i + 1] - self.values[i]) * f
+        let (here, next) = (self.node(i), self.node(i + 1));
+        here + (next - here) * f
     }
 }
 
@@ -542,10 +579,25 @@ mod tests {
 
     #[test]
     fn table_interpolation_matches_direct_evaluation() {
-        let table = CoherencyTable::new(2.0);
+        let table = CoherencyTable::new(2.0, Some((1e-4, 1e2)));
         for i in 0..500 {
             let x = 10f64.powf(-4.0 + 6.0 * i as f64 / 500.0);
             assert!((table.at(x) - matern(x, 1.0)).abs() < 1e-5, "x = {x}");
+        }
+    }
+
+    /// The nodes computed up front decide nothing: a table with only a narrow band of them, or
+    /// none, gives every look-up's bits as one with all of them.
+    #[test]
+    fn a_tables_look_ups_do_not_depend_on_its_nodes_computed_up_front() {
+        let full = CoherencyTable::new(3.0, Some((1e-5, 1e2)));
+        assert_eq!(full.values.len(), TABLE_NODES);
+        for looked_up in [Some((0.3, 2.0)), Some((50.0, 1e3)), None] {
+            let part = CoherencyTable::new(3.0, looked_up);
+            for i in 0..700 {
+                let x = 10f64.powf(-5.5 + 8.0 * i as f64 / 700.0);
+                assert_eq!(part.at(x).to_bits(), full.at(x).to_bits(), "x = {x}, {looked_up:?}");
+            }
         }
     }
 
