@@ -68,6 +68,57 @@ impl RunningStats {
     }
 }
 
+/// [`RunningStats`] of every column of a row, each kept in an array of its own: a row's values
+/// then go into their sums column after column, lane-wise, each column's sums in the order
+/// [`RunningStats::push`] takes (the same bits).
+#[derive(Debug, Clone)]
+struct ColumnStats {
+    count: u64,
+    sum: Vec<f64>,
+    sum_squares: Vec<f64>,
+    min: Vec<f64>,
+    max: Vec<f64>,
+}
+
+impl ColumnStats {
+    fn new(columns: usize) -> Self {
+        let empty = RunningStats::default();
+        Self {
+            count: 0,
+            sum: vec![empty.sum; columns],
+            sum_squares: vec![empty.sum_squares; columns],
+            min: vec![empty.min; columns],
+            max: vec![empty.max; columns],
+        }
+    }
+
+    /// Each column's value of `row` (a row of the run: one value a column) into its statistics.
+    #[inline]
+    fn push_row(&mut self, row: &[f64]) {
+        self.count += 1;
+        let n = row.len().min(self.sum.len());
+        let (row, sum, sum_squares) = (&row[..n], &mut self.sum[..n], &mut self.sum_squares[..n]);
+        let (min, max) = (&mut self.min[..n], &mut self.max[..n]);
+        for j in 0..n {
+            let x = row[j];
+            sum[j] += x;
+            sum_squares[j] += x * x;
+            min[j] = min[j].min(x);
+            max[j] = max[j].max(x);
+        }
+    }
+
+    fn column(&self, j: usize) -> RunningStats {
+        RunningStats {
+            count: self.count,
+            sum: self.sum[j],
+            sum_squares: self.sum_squares[j],
+            min: self.min[j],
+            max: self.max[j],
+        }
+    }
+}
+
 /// The driver's-seat channels of a run at the output rate, kept whole for the comfort evaluation.
 #[derive(Debug, Clone, Default)]
 pub struct SeatRecord {
@@ -210,7 +261,7 @@ pub fn seat_comfort(
 /// a [`crate::Session`] always feeds when a summary is asked for.
 pub struct SummaryRecorder {
     columns: Vec<String>,
-    stats: Vec<RunningStats>,
+    stats: ColumnStats,
     pub seat: SeatRecord,
     /// Per wheel: rows with the wheel off the ground.
     lift_off_rows: Vec<u64>,
@@ -221,7 +272,7 @@ impl SummaryRecorder {
     pub fn new(columns: Vec<String>, rate: f64, total_rows: u64) -> Self {
         let wheels = (columns.len() - WHEEL_START) / PER_WHEEL;
         Self {
-            stats: vec![RunningStats::default(); columns.len()],
+            stats: ColumnStats::new(columns.len()),
             columns,
             seat: SeatRecord::with_capacity(rate, total_rows as usize),
             lift_off_rows: vec![0; wheels],
@@ -230,9 +281,7 @@ impl SummaryRecorder {
     }
 
     pub fn push_row(&mut self, row: &[f64]) {
-        for (stat, v) in self.stats.iter_mut().zip(row) {
-            stat.push(*v);
-        }
+        self.stats.push_row(row);
         self.seat.push_row(row);
         for (w, count) in self.lift_off_rows.iter_mut().enumerate() {
             if row[WHEEL_START + w * PER_WHEEL + 2] == 0.0 {
@@ -242,8 +291,8 @@ impl SummaryRecorder {
         self.rows += 1;
     }
 
-    fn stats_of(&self, name: &str) -> Option<&RunningStats> {
-        self.columns.iter().position(|c| c == name).map(|j| &self.stats[j])
+    fn stats_of(&self, name: &str) -> Option<RunningStats> {
+        self.columns.iter().position(|c| c == name).map(|j| self.stats.column(j))
     }
 
     /// `seat`, `hull` and `wheels` sections of summary.json.
@@ -266,8 +315,8 @@ impl SummaryRecorder {
         for (w, lift) in self.lift_off_rows.iter().enumerate() {
             let j = WHEEL_START + w * PER_WHEEL;
             let label = self.columns[j].trim_end_matches("_travel").trim_start_matches('w').to_string();
-            let travel = &self.stats[j];
-            let force = &self.stats[j + 1];
+            let travel = self.stats.column(j);
+            let force = self.stats.column(j + 1);
             wheels.insert(
                 label,
                 json!({
@@ -330,5 +379,24 @@ mod tests {
         let rms = (xs.iter().map(|x| x * x).sum::<f64>() / 4.0).sqrt();
         assert!((s.rms() - rms).abs() < 1e-15);
         assert!((s.mean() - 0.125).abs() < 1e-15);
+    }
+
+    /// The columns' arrays give each column the bits of its own [`RunningStats`].
+    #[test]
+    fn column_stats_are_each_columns_running_stats() {
+        let rows: Vec<Vec<f64>> = (0..37)
+            .map(|i| (0..7).map(|j| ((i * 7 + j) as f64 * 0.731).sin() * 10f64.powi(j - 3)).collect())
+            .collect();
+        let mut columns = ColumnStats::new(7);
+        let mut each = [RunningStats::default(); 7];
+        for row in &rows {
+            columns.push_row(row);
+            row.iter().zip(&mut each).for_each(|(x, s)| s.push(*x));
+        }
+        for (j, s) in each.iter().enumerate() {
+            let c = columns.column(j);
+            let bits = |s: &RunningStats| [s.sum, s.sum_squares, s.min, s.max].map(f64::to_bits);
+            assert_eq!((bits(&c), c.count), (bits(s), s.count), "column {j}");
+        }
     }
 }
