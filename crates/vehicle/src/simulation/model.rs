@@ -408,14 +408,13 @@ impl Model {
             inertia.try_inverse().ok_or_else(|| VehicleError::param("hull.inertia", "is singular"))?;
         // one envelope per track line and rolling radius: the road wheels', the idler's and the
         // sprocket's
-        let mut envelopes: Vec<(bool, terrain::RollingEnvelope)> = Vec::new();
+        let mut rolled: Vec<(bool, f64)> = Vec::new();
         let mut envelope_of = |left: bool, radius: f64| {
-            if let Some(k) = envelopes.iter().position(|(l, e)| *l == left && e.radius() == radius) {
+            if let Some(k) = rolled.iter().position(|&(l, r)| l == left && r == radius) {
                 return k;
             }
-            let line = if left { &terrain.left } else { &terrain.right };
-            envelopes.push((left, terrain::RollingEnvelope::new(line, radius)));
-            envelopes.len() - 1
+            rolled.push((left, radius));
+            rolled.len() - 1
         };
         for w in &mut wheels {
             w.envelope = envelope_of(w.left, w.rolling_radius);
@@ -433,24 +432,30 @@ impl Model {
             hw(&vehicle.rear_wheel, outer[1], true),
             hw(&vehicle.rear_wheel, outer[1], false),
         ];
-        let envelopes: Vec<_> = envelopes.into_iter().map(|(_, e)| e).collect();
-        let ground_run = settings.ground_run_contact.then(|| {
-            // a track of no thickness has its pins on the ground itself, which a circle of a
-            // micrometre follows to well within anything felt
-            let half_shoe = (0.5 * track.shoe_thickness).max(1e-6);
-            let pin_lines =
-                [&terrain.left, &terrain.right].map(|line| terrain::RollingEnvelope::new(line, half_shoe));
-            let ends: Vec<_> = wheels
-                .iter()
-                .map(|w| (usize::from(!w.left), w.rolling_radius, w.static_centre().x))
-                .collect();
-            // a peak counts in full from as far above the ground's chord as a pad gives under a
-            // road wheel's share of the weight: nearer, how the pads give decides whether the
-            // belt meets it at all
-            let pad_give = vehicle.total_mass() * GRAVITY / wheels.len() as f64 / track.pad_stiffness;
-            let shoes = (track.shoe_thickness, track.shoe_pitch);
-            GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], shoes, pad_give)
-        });
+        let build_envelopes = || -> Vec<terrain::RollingEnvelope> {
+            let line = |left: bool| if left { &terrain.left } else { &terrain.right };
+            rolled.iter().map(|&(left, radius)| terrain::RollingEnvelope::new(line(left), radius)).collect()
+        };
+        let build_ground_run = || {
+            settings.ground_run_contact.then(|| {
+                // a track of no thickness has its pins on the ground itself, which a circle of a
+                // micrometre follows to well within anything felt
+                let half_shoe = (0.5 * track.shoe_thickness).max(1e-6);
+                let pin_lines = [&terrain.left, &terrain.right]
+                    .map(|line| terrain::RollingEnvelope::new(line, half_shoe));
+                let ends: Vec<_> = wheels
+                    .iter()
+                    .map(|w| (usize::from(!w.left), w.rolling_radius, w.static_centre().x))
+                    .collect();
+                // a peak counts in full from as far above the ground's chord as a pad gives under a
+                // road wheel's share of the weight: nearer, how the pads give decides whether the
+                // belt meets it at all
+                let pad_give = vehicle.total_mass() * GRAVITY / wheels.len() as f64 / track.pad_stiffness;
+                let shoes = (track.shoe_thickness, track.shoe_pitch);
+                GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], shoes, pad_give)
+            })
+        };
+        let (envelopes, ground_run) = both(build_envelopes, build_ground_run);
         let ground_run = ground_run.filter(GroundRun::any);
         // room for shots fired at run time, so firing does not allocate
         let mut pulses = Vec::with_capacity(events.len() + LIVE_PULSE_CAPACITY);
@@ -630,4 +635,18 @@ fn fit_free_arm_angles(
         w.theta_free = s.static_arm_angle + preload / s.torsion_stiffness;
     }
     Ok(())
+}
+
+/// `(a(), b())`, `a` on a thread of its own where the machine has another core: building a run's
+/// rolling envelopes beside its ground run's peak tables, while nothing else runs yet. Both are
+/// pure, so the results do not depend on where they ran.
+fn both<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> (A, B) {
+    if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+        return (a(), b());
+    }
+    std::thread::scope(|scope| {
+        let a = scope.spawn(a);
+        let b = b();
+        (a.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)), b)
+    })
 }
