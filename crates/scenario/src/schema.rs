@@ -328,7 +328,7 @@ impl Loaded {
         let scenario: Scenario =
             toml::from_str(text).map_err(|e| Error::invalid(describe_toml_error(name, text, &e)))?;
         scenario.check().map_err(|e| {
-            let line = e.key_path().and_then(|key| vehicle::vehicle_file::key_line(text, &key));
+            let line = vehicle::vehicle_file::key_line(text, e.key_path());
             at_line(name, line, &e.message)
         })?;
         Ok(Self { scenario, name: name.to_string(), base_dir })
@@ -364,56 +364,71 @@ fn as_integer(x: f64) -> Option<u64> {
     ((x - r).abs() <= INTEGER_TOLERANCE * r.max(1.0) && r >= 0.0).then_some(r as u64)
 }
 
-/// A value the scenario cannot run with: the message (key path first) and, when it is about a
-/// top-level key, that key, so the file's line can be named.
+/// A value the scenario cannot run with: the message (the value's name first) and the key path of
+/// the value at fault (`motion.speed_kmh`, `terrain.obstacles[0].radius`), by which the file's
+/// line is found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Invalid {
-    pub key: Option<&'static str>,
+    pub key: String,
     pub message: String,
 }
 
-impl From<String> for Invalid {
-    fn from(message: String) -> Self {
-        Self { key: None, message }
-    }
-}
-
 impl Invalid {
-    fn at(key: &'static str, message: String) -> Self {
-        Self { key: Some(key), message }
+    /// A finding at the line of `key`, whose message names another key (the one to change).
+    fn at(key: &str, message: String) -> Self {
+        Self { key: key.to_string(), message }
     }
 
-    /// The key path of the value at fault (`motion.speed_kmh`, `terrain.obstacles[0].radius`):
-    /// the one given, else the one the message starts with.
-    pub fn key_path(&self) -> Option<String> {
-        self.key.map(str::to_string).or_else(|| key_named_by(&self.message))
+    /// The key path of the value at fault.
+    pub fn key_path(&self) -> &str {
+        &self.key
     }
 }
 
-/// The key path a check's message names at its start, as the checks write it: `key: ...` at the
-/// top level, `[table] key: ...` or `[table]: ...`, and `[[array]] #N (type) key: ...` for the Nth
-/// table of an array (`[[array]] #N type: ...`, `[[array]] #N (type): ...`).
-fn key_named_by(message: &str) -> Option<String> {
-    let (head, _) = message.split_once(':')?;
-    let is_name = |k: &str| !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    let join = |table: String, key: &str| if key.is_empty() { table } else { format!("{table}.{key}") };
-    if let Some(rest) = head.strip_prefix("[[") {
-        let (array, rest) = rest.split_once("]] #")?;
-        let (number, rest) = rest.split_once(' ').unwrap_or((rest, ""));
-        let index = number.parse::<usize>().ok()?.checked_sub(1)?;
-        let rest = rest.trim_start();
-        let key = match rest.strip_prefix('(') {
-            Some(kind) => kind.split_once(')')?.1.trim(),
-            None => rest,
+/// A value's place in a scenario: its key path, by which the file's line is found
+/// (`motion.speed_kmh`, `terrain.obstacles[0].radius`), and the name a check's message gives it
+/// (`[motion] speed_kmh`, `[[terrain.obstacles]] #1 (ditch) radius`).
+#[derive(Debug, Clone)]
+struct Key {
+    path: String,
+    name: String,
+}
+
+impl Key {
+    /// A top-level key: `duration`.
+    fn top(key: &str) -> Self {
+        Self { path: key.to_string(), name: key.to_string() }
+    }
+
+    /// A key of a table: `[table] key`.
+    fn of(table: &str, key: &str) -> Self {
+        Self { path: format!("{table}.{key}"), name: format!("[{table}] {key}") }
+    }
+
+    /// A table itself: `[table]`.
+    fn table(table: &str) -> Self {
+        Self { path: table.to_string(), name: format!("[{table}]") }
+    }
+
+    /// The `index`th table (from 0) of an array of tables, with its type where it has a known one:
+    /// `[[array]] #N (type)`.
+    fn entry(array: &str, index: usize, kind: Option<&str>) -> Self {
+        let name = match kind {
+            Some(kind) => format!("[[{array}]] #{} ({kind})", index + 1),
+            None => format!("[[{array}]] #{}", index + 1),
         };
-        return (is_name(key) || key.is_empty()).then(|| join(format!("{array}[{index}]"), key));
+        Self { path: format!("{array}[{index}]"), name }
     }
-    if let Some(rest) = head.strip_prefix('[') {
-        let (table, key) = rest.split_once(']')?;
-        let key = key.trim();
-        return (is_name(key) || key.is_empty()).then(|| join(table.to_string(), key));
+
+    /// A key of an array's table: `[[array]] #N (type) key`.
+    fn key(&self, key: &str) -> Self {
+        Self { path: format!("{}.{key}", self.path), name: format!("{} {key}", self.name) }
     }
-    is_name(head).then(|| head.to_string())
+
+    /// The check's finding about this value, `name: what`, at this key's line.
+    fn says(&self, what: impl std::fmt::Display) -> Invalid {
+        Invalid { key: self.path.clone(), message: format!("{}: {what}", self.name) }
+    }
 }
 
 /// `x` as Rust writes it (`2`, `0.001`), but `1e-300` rather than three hundred digits.
@@ -444,9 +459,10 @@ impl Scenario {
             validate_event(i, event, self.duration)?;
         }
         if let Some(h) = self.comfort.daily_exposure_h {
-            positive("[comfort] daily_exposure_h", h)?;
+            let key = Key::of("comfort", "daily_exposure_h");
+            positive(&key, h)?;
             if h > 24.0 {
-                return Err(format!("[comfort] daily_exposure_h: {h} h is more than a day").into());
+                return Err(key.says(format!("{h} h is more than a day")));
             }
         }
         Ok(())
@@ -458,88 +474,66 @@ impl Scenario {
     /// are checked before the whole-number ones, which cannot tell a tiny ratio from zero steps or
     /// a huge one from an integer.
     fn validate_timing(&self) -> std::result::Result<(), Invalid> {
-        positive("duration", self.duration)?;
-        positive("dt", self.dt)?;
+        let (duration, dt, output_rate) = (Key::top("duration"), Key::top("dt"), Key::top("output_rate"));
+        positive(&duration, self.duration)?;
+        positive(&dt, self.dt)?;
         if self.dt > vehicle::MAX_STEP {
-            return Err(format!(
-                "dt: {} s is too coarse: above {} s the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 0.001 s",
+            return Err(dt.says(format!(
+                "{} s is too coarse: above {} s the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 0.001 s",
                 self.dt,
                 vehicle::MAX_STEP
-            )
-            .into());
+            )));
         }
         if self.dt < vehicle::MIN_STEP {
-            return Err(Invalid::at(
-                "dt",
-                format!(
-                    "dt: {} s is below {} s, the shortest step the ride model takes; use 0.001 s",
-                    short(self.dt),
-                    short(vehicle::MIN_STEP)
-                ),
-            ));
+            return Err(dt.says(format!(
+                "{} s is below {} s, the shortest step the ride model takes; use 0.001 s",
+                short(self.dt),
+                short(vehicle::MIN_STEP)
+            )));
         }
         if self.duration > MAX_DURATION {
-            return Err(Invalid::at(
-                "duration",
-                format!(
-                    "duration: {} s is more than a day ({MAX_DURATION} s); for a longer exposure set \
-                     [comfort] daily_exposure_h",
-                    short(self.duration)
-                ),
-            ));
+            return Err(duration.says(format!(
+                "{} s is more than a day ({MAX_DURATION} s); for a longer exposure set [comfort] daily_exposure_h",
+                short(self.duration)
+            )));
         }
         if self.duration / self.dt < 1.0 - INTEGER_TOLERANCE {
-            return Err(Invalid::at(
-                "duration",
-                format!(
-                    "duration: {} s is shorter than one step of dt = {} s",
-                    short(self.duration),
-                    short(self.dt)
-                ),
-            ));
+            return Err(duration.says(format!(
+                "{} s is shorter than one step of dt = {} s",
+                short(self.duration),
+                short(self.dt)
+            )));
         }
         if as_integer(self.duration / self.dt).is_none() {
-            return Err(format!(
-                "duration: {} s is not a whole number of steps of dt = {} s",
-                self.duration, self.dt
-            )
-            .into());
+            return Err(duration
+                .says(format!("{} s is not a whole number of steps of dt = {} s", self.duration, self.dt)));
         }
         if let Some(rate) = self.output_rate {
-            positive("output_rate", rate)?;
+            positive(&output_rate, rate)?;
             if self.duration * rate < 1.0 - INTEGER_TOLERANCE {
-                return Err(Invalid::at(
-                    "output_rate",
-                    format!(
-                        "output_rate: {} Hz gives fewer than two rows in duration = {} s; \
-                         it must be at least 1/duration = {} Hz",
-                        short(rate),
-                        short(self.duration),
-                        short(1.0 / self.duration)
-                    ),
-                ));
+                return Err(output_rate.says(format!(
+                    "{} Hz gives fewer than two rows in duration = {} s; it must be at least 1/duration = {} Hz",
+                    short(rate),
+                    short(self.duration),
+                    short(1.0 / self.duration)
+                )));
             }
             let ratio = 1.0 / (self.dt * rate);
             if ratio < 1.0 - INTEGER_TOLERANCE || as_integer(ratio).is_none() {
-                return Err(format!(
-                    "output_rate: {rate} Hz must divide the step rate 1/dt = {} Hz evenly",
+                return Err(output_rate.says(format!(
+                    "{rate} Hz must divide the step rate 1/dt = {} Hz evenly",
                     1.0 / self.dt
-                )
-                .into());
+                )));
             }
         }
         let rate = self.output_rate.unwrap_or(1.0 / self.dt);
         let rows = self.duration * rate + 1.0;
         if rows > MAX_ROWS {
-            return Err(Invalid::at(
-                "output_rate",
-                format!(
-                    "output_rate: {} Hz over duration = {} s is {rows:.3e} rows, more than {MAX_ROWS:.0e}; \
-                     give a lower output_rate",
-                    short(rate),
-                    short(self.duration)
-                ),
-            ));
+            return Err(output_rate.says(format!(
+                "{} Hz over duration = {} s is {rows:.3e} rows, more than {MAX_ROWS:.0e}; give a lower output_rate",
+                short(rate),
+                short(self.duration)
+            )));
         }
         Ok(())
     }
@@ -552,31 +546,31 @@ impl Scenario {
         Timing { steps, decimation, output_rate, rows: steps / decimation + 1 }
     }
 
-    fn validate_vehicle(&self) -> std::result::Result<(), String> {
+    fn validate_vehicle(&self) -> std::result::Result<(), Invalid> {
         let v = &self.vehicle;
         match (&v.preset, &v.file) {
-            (Some(_), Some(_)) => return Err("[vehicle]: give preset or file, not both".to_string()),
+            (Some(_), Some(_)) => return Err(Key::table("vehicle").says("give preset or file, not both")),
             (None, None) => {
-                return Err(format!(
-                    "[vehicle]: needs preset ({}) or file (a vehicle file)",
+                return Err(Key::table("vehicle").says(format!(
+                    "needs preset ({}) or file (a vehicle file)",
                     vehicle::presets::NAMES.join(", ")
-                ))
+                )))
             }
             _ => {}
         }
         if let Some(m) = v.mass {
-            positive("[vehicle] mass", m)?;
+            positive(&Key::of("vehicle", "mass"), m)?;
         }
         if let Some(seat) = v.seat {
-            finite_all("[vehicle] seat", &seat)?;
+            finite_all(&Key::of("vehicle", "seat"), &seat)?;
         }
         if let Some(k) = v.damper_scale {
-            non_negative("[vehicle] damper_scale", k)?;
+            non_negative(&Key::of("vehicle", "damper_scale"), k)?;
         }
         Ok(())
     }
 
-    fn validate_terrain(&self) -> std::result::Result<(), String> {
+    fn validate_terrain(&self) -> std::result::Result<(), Invalid> {
         let t = &self.terrain;
         let keys_of = |kind: &str| -> &'static [&'static str] {
             match kind {
@@ -600,48 +594,50 @@ impl Scenario {
         match t.kind.as_str() {
             "flat" | "iso8608" | "file" | "crg" => {}
             other => {
-                return Err(format!(
-                    "[terrain] type: expected one of flat, iso8608, file, crg, got '{other}'"
-                ))
+                return Err(Key::of("terrain", "type")
+                    .says(format!("expected one of flat, iso8608, file, crg, got '{other}'")))
             }
         }
         let allowed = keys_of(&t.kind);
         if let Some((key, _)) = given.iter().find(|(k, present)| *present && !allowed.contains(k)) {
-            return Err(format!("[terrain] {key}: does not apply to type = '{}'", t.kind));
+            return Err(Key::of("terrain", key).says(format!("does not apply to type = '{}'", t.kind)));
         }
         if let Some(length) = t.length {
-            positive("[terrain] length", length)?;
+            positive(&Key::of("terrain", "length"), length)?;
         }
         if let Some(spacing) = t.spacing {
-            positive("[terrain] spacing", spacing)?;
+            positive(&Key::of("terrain", "spacing"), spacing)?;
         }
         if t.kind == "iso8608" {
             let ways = [t.class.is_some(), t.gd0.is_some(), t.rms.is_some()].iter().filter(|b| **b).count();
             if ways > 1 {
-                return Err("[terrain]: give only one of class, gd0, rms".to_string());
+                return Err(Key::table("terrain").says("give only one of class, gd0, rms"));
             }
             if ways == 0 {
-                return Err("[terrain]: type = 'iso8608' needs one of class (A..H), gd0 or rms".to_string());
+                return Err(
+                    Key::table("terrain").says("type = 'iso8608' needs one of class (A..H), gd0 or rms")
+                );
             }
             if let Some(class) = &t.class {
-                iso_class(class)?;
+                iso_class(class).map_err(|message| Invalid::at("terrain.class", message))?;
             }
             if let Some(gd0) = t.gd0 {
-                positive("[terrain] gd0", gd0)?;
+                positive(&Key::of("terrain", "gd0"), gd0)?;
             }
             if let Some(w) = t.waviness {
-                positive("[terrain] waviness", w)?;
+                positive(&Key::of("terrain", "waviness"), w)?;
             }
             if let Some(rms) = t.rms {
-                positive("[terrain] rms", rms)?;
+                positive(&Key::of("terrain", "rms"), rms)?;
             }
             if t.rms_definition.is_some() && t.rms.is_none() {
-                return Err("[terrain] rms_definition: applies only with rms".to_string());
+                return Err(Key::of("terrain", "rms_definition").says("applies only with rms"));
             }
-            rms_definition(t.rms_definition.as_deref())?;
+            rms_definition(t.rms_definition.as_deref())
+                .map_err(|message| Invalid::at("terrain.rms_definition", message))?;
         }
         if (t.kind == "file" || t.kind == "crg") && t.path.is_none() {
-            return Err(format!("[terrain]: type = '{}' needs path", t.kind));
+            return Err(Key::table("terrain").says(format!("type = '{}' needs path", t.kind)));
         }
         for (i, o) in t.obstacles.iter().enumerate() {
             validate_obstacle(i, o)?;
@@ -653,13 +649,11 @@ impl Scenario {
     fn validate_crg(&self) -> std::result::Result<(), Invalid> {
         let t = &self.terrain;
         if let Some(offset) = t.track_offset {
-            finite("[terrain] track_offset", offset).map_err(|m| Invalid::at("terrain.track_offset", m))?;
+            finite(&Key::of("terrain", "track_offset"), offset)?;
         }
         if t.kind == "crg" && self.motion.curvature.is_some() {
-            return Err(Invalid::at(
-                "motion.curvature",
-                "[motion] curvature: the CRG road's reference line gives the path's curvature".to_string(),
-            ));
+            return Err(Key::of("motion", "curvature")
+                .says("the CRG road's reference line gives the path's curvature"));
         }
         Ok(())
     }
@@ -667,56 +661,42 @@ impl Scenario {
     fn validate_motion(&self) -> std::result::Result<(), Invalid> {
         let m = &self.motion;
         if m.speed_kmh.is_some() && m.speed_points.is_some() {
-            return Err("[motion]: give speed_kmh or speed_points, not both".to_string().into());
+            return Err(Key::table("motion").says("give speed_kmh or speed_points, not both"));
         }
         if let Some(v) = m.speed_kmh {
-            non_negative("[motion] speed_kmh", v)?;
+            let key = Key::of("motion", "speed_kmh");
+            non_negative(&key, v)?;
             if v > MAX_SPEED_KMH {
-                return Err(Invalid::at(
-                    "motion.speed_kmh",
-                    format!("[motion] speed_kmh: {} km/h is above {MAX_SPEED_KMH} km/h", short(v)),
-                ));
+                return Err(key.says(format!("{} km/h is above {MAX_SPEED_KMH} km/h", short(v))));
             }
         }
         if let Some(points) = &m.speed_points {
-            increasing_points("[motion] speed_points", points, "t")?;
+            let key = Key::of("motion", "speed_points");
+            increasing_points(&key, points, "t")?;
             for (i, p) in points.iter().enumerate() {
                 if p[1] < 0.0 {
-                    return Err(format!(
-                        "[motion] speed_points: point {} has a negative speed {} km/h",
-                        i + 1,
-                        p[1]
-                    )
-                    .into());
+                    return Err(key.says(format!("point {} has a negative speed {} km/h", i + 1, p[1])));
                 }
                 if p[0] < 0.0 {
-                    return Err(format!(
-                        "[motion] speed_points: point {} has a negative time {} s",
-                        i + 1,
-                        p[0]
-                    )
-                    .into());
+                    return Err(key.says(format!("point {} has a negative time {} s", i + 1, p[0])));
                 }
                 if p[1] > MAX_SPEED_KMH {
-                    return Err(Invalid::at(
-                        "motion.speed_points",
-                        format!(
-                            "[motion] speed_points: point {} has a speed of {} km/h, above {MAX_SPEED_KMH} km/h",
-                            i + 1,
-                            short(p[1])
-                        ),
-                    ));
+                    return Err(key.says(format!(
+                        "point {} has a speed of {} km/h, above {MAX_SPEED_KMH} km/h",
+                        i + 1,
+                        short(p[1])
+                    )));
                 }
             }
         }
         if let Some(a) = m.max_acceleration {
-            positive("[motion] max_acceleration", a)?;
+            positive(&Key::of("motion", "max_acceleration"), a)?;
         }
         if let Some(a) = m.max_deceleration {
-            positive("[motion] max_deceleration", a)?;
+            positive(&Key::of("motion", "max_deceleration"), a)?;
         }
         if let Some(points) = &m.curvature {
-            increasing_points("[motion] curvature", points, "s")?;
+            increasing_points(&Key::of("motion", "curvature"), points, "s")?;
         }
         Ok(())
     }
@@ -732,14 +712,11 @@ impl Scenario {
         let far = t.obstacles.iter().enumerate().max_by(|a, b| a.1.at.total_cmp(&b.1.at));
         let obstacle_end = far.map_or(0.0, |(_, o)| o.at);
         if let Some((i, o)) = far.filter(|_| obstacle_end + COURSE_MARGIN > longest) {
-            return Err(format!(
-                "[[terrain.obstacles]] #{} ({}) at: {} m is beyond the longest course, {} m",
-                i + 1,
-                o.kind,
+            return Err(Key::entry("terrain.obstacles", i, Some(&o.kind)).key("at").says(format!(
+                "{} m is beyond the longest course, {} m",
                 short(o.at),
                 short(longest - COURSE_MARGIN)
-            )
-            .into());
+            )));
         }
         if t.kind == "file" || t.kind == "crg" {
             return Ok(());
@@ -810,21 +787,20 @@ pub fn rms_definition(name: Option<&str>) -> std::result::Result<terrain::RmsDef
         .ok_or_else(|| format!("[terrain] rms_definition: expected one of nrmm, detrended, got '{name}'"))
 }
 
-fn validate_obstacle(i: usize, o: &ObstacleSpec) -> std::result::Result<(), String> {
-    let here = format!("[[terrain.obstacles]] #{} ({})", i + 1, o.kind);
+fn validate_obstacle(i: usize, o: &ObstacleSpec) -> std::result::Result<(), Invalid> {
     let Some((_, required, optional)) = OBSTACLE_KEYS.iter().find(|(k, _, _)| *k == o.kind) else {
         let names: Vec<&str> = OBSTACLE_KEYS.iter().map(|(k, _, _)| *k).collect();
-        return Err(format!(
-            "[[terrain.obstacles]] #{} type: expected one of {}, got '{}'",
-            i + 1,
+        return Err(Key::entry("terrain.obstacles", i, None).key("type").says(format!(
+            "expected one of {}, got '{}'",
             names.join(", "),
             o.kind
-        ));
+        )));
     };
-    finite("at", o.at).map_err(|e| format!("{here} {e}"))?;
+    let here = Key::entry("terrain.obstacles", i, Some(&o.kind));
+    finite(&here.key("at"), o.at)?;
     if let Some(track) = &o.track {
         if !matches!(track.as_str(), "both" | "left" | "right") {
-            return Err(format!("{here} track: expected one of both, left, right, got '{track}'"));
+            return Err(here.key("track").says(format!("expected one of both, left, right, got '{track}'")));
         }
     }
     let values: [(&str, Option<f64>); 11] = [
@@ -844,19 +820,19 @@ fn validate_obstacle(i: usize, o: &ObstacleSpec) -> std::result::Result<(), Stri
         let applies = required.contains(&key) || optional.contains(&key);
         match value {
             Some(_) if !applies => {
-                return Err(format!("{here} {key}: does not apply to type = '{}'", o.kind))
+                return Err(here.key(key).says(format!("does not apply to type = '{}'", o.kind)))
             }
-            None if required.contains(&key) => return Err(format!("{here}: missing key '{key}'")),
+            None if required.contains(&key) => return Err(here.says(format!("missing key '{key}'"))),
             Some(v) => {
                 // A step may go down and a grade may fall; every other size is positive.
                 let signed = matches!((o.kind.as_str(), key), ("step", "height") | ("grade", "percent"));
                 if signed {
-                    finite(key, v).map_err(|e| format!("{here} {e}"))?;
+                    finite(&here.key(key), v)?;
                     if v == 0.0 {
-                        return Err(format!("{here} {key}: must not be zero"));
+                        return Err(here.key(key).says("must not be zero"));
                     }
                 } else {
-                    positive(key, v).map_err(|e| format!("{here} {e}"))?;
+                    positive(&here.key(key), v)?;
                 }
             }
             None => {}
@@ -865,8 +841,7 @@ fn validate_obstacle(i: usize, o: &ObstacleSpec) -> std::result::Result<(), Stri
     Ok(())
 }
 
-fn validate_event(i: usize, e: &EventSpec, duration: f64) -> std::result::Result<(), String> {
-    let here = format!("[[events]] #{} ({})", i + 1, e.kind);
+fn validate_event(i: usize, e: &EventSpec, duration: f64) -> std::result::Result<(), Invalid> {
     let fire_keys = [
         ("turret_azimuth_deg", e.turret_azimuth_deg.is_some()),
         ("gun_elevation_deg", e.gun_elevation_deg.is_some()),
@@ -880,82 +855,89 @@ fn validate_event(i: usize, e: &EventSpec, duration: f64) -> std::result::Result
         "fire" => blast_keys,
         "blast" => [fire_keys[0], fire_keys[1], ("", false)],
         other => {
-            return Err(format!("[[events]] #{} type: expected one of fire, blast, got '{other}'", i + 1))
+            return Err(Key::entry("events", i, None)
+                .key("type")
+                .says(format!("expected one of fire, blast, got '{other}'")))
         }
     };
+    let here = Key::entry("events", i, Some(&e.kind));
     if let Some((key, _)) = foreign.iter().find(|(_, present)| *present) {
-        return Err(format!("{here} {key}: does not apply to type = '{}'", e.kind));
+        return Err(here.key(key).says(format!("does not apply to type = '{}'", e.kind)));
     }
-    non_negative("at", e.at).map_err(|m| format!("{here} {m}"))?;
+    non_negative(&here.key("at"), e.at)?;
     if e.at > duration {
-        return Err(format!("{here} at: {} s is after the end of the run (duration = {duration} s)", e.at));
+        return Err(here
+            .key("at")
+            .says(format!("{} s is after the end of the run (duration = {duration} s)", e.at)));
     }
     if let Some(az) = e.turret_azimuth_deg {
-        finite("turret_azimuth_deg", az).map_err(|m| format!("{here} {m}"))?;
+        finite(&here.key("turret_azimuth_deg"), az)?;
     }
     if let Some(el) = e.gun_elevation_deg {
-        finite("gun_elevation_deg", el).map_err(|m| format!("{here} {m}"))?;
+        let key = here.key("gun_elevation_deg");
+        finite(&key, el)?;
         if !(-30.0..=80.0).contains(&el) {
-            return Err(format!("{here} gun_elevation_deg: {el} is outside -30..80 degrees"));
+            return Err(key.says(format!("{el} is outside -30..80 degrees")));
         }
     }
     if e.kind == "blast" {
-        let impulse = e.impulse.ok_or_else(|| format!("{here}: missing key 'impulse'"))?;
-        positive("impulse", impulse).map_err(|m| format!("{here} {m}"))?;
+        let impulse = e.impulse.ok_or_else(|| here.says("missing key 'impulse'"))?;
+        positive(&here.key("impulse"), impulse)?;
         if let Some(p) = e.point {
-            finite_all("point", &p).map_err(|m| format!("{here} {m}"))?;
+            finite_all(&here.key("point"), &p)?;
         }
         if let Some(d) = e.direction {
-            finite_all("direction", &d).map_err(|m| format!("{here} {m}"))?;
+            let key = here.key("direction");
+            finite_all(&key, &d)?;
             if d.iter().map(|x| x * x).sum::<f64>().sqrt() < 1e-9 {
-                return Err(format!("{here} direction: must not be the zero vector"));
+                return Err(key.says("must not be the zero vector"));
             }
         }
     }
     Ok(())
 }
 
-fn finite(key: &str, v: f64) -> std::result::Result<(), String> {
+fn finite(key: &Key, v: f64) -> std::result::Result<(), Invalid> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(format!("{key}: must be a finite number, got {v}"))
+        Err(key.says(format!("must be a finite number, got {v}")))
     }
 }
 
-fn finite_all(key: &str, values: &[f64]) -> std::result::Result<(), String> {
+fn finite_all(key: &Key, values: &[f64]) -> std::result::Result<(), Invalid> {
     values.iter().try_for_each(|v| finite(key, *v))
 }
 
-fn positive(key: &str, v: f64) -> std::result::Result<(), String> {
+fn positive(key: &Key, v: f64) -> std::result::Result<(), Invalid> {
     finite(key, v)?;
     if v <= 0.0 {
-        return Err(format!("{key}: must be positive, got {v}"));
+        return Err(key.says(format!("must be positive, got {v}")));
     }
     Ok(())
 }
 
-fn non_negative(key: &str, v: f64) -> std::result::Result<(), String> {
+fn non_negative(key: &Key, v: f64) -> std::result::Result<(), Invalid> {
     finite(key, v)?;
     if v < 0.0 {
-        return Err(format!("{key}: must not be negative, got {v}"));
+        return Err(key.says(format!("must not be negative, got {v}")));
     }
     Ok(())
 }
 
-fn increasing_points(key: &str, points: &[[f64; 2]], abscissa: &str) -> std::result::Result<(), String> {
+fn increasing_points(key: &Key, points: &[[f64; 2]], abscissa: &str) -> std::result::Result<(), Invalid> {
     if points.is_empty() {
-        return Err(format!("{key}: needs at least one point"));
+        return Err(key.says("needs at least one point"));
     }
     for (i, p) in points.iter().enumerate() {
         finite_all(key, p)?;
         if i > 0 && p[0] <= points[i - 1][0] {
-            return Err(format!(
-                "{key}: point {} has {abscissa} = {} not after the previous {}",
+            return Err(key.says(format!(
+                "point {} has {abscissa} = {} not after the previous {}",
                 i + 1,
                 p[0],
                 points[i - 1][0]
-            ));
+            )));
         }
     }
     Ok(())
@@ -1083,23 +1065,6 @@ mod tests {
         // too fast a rate keeps its message
         let err = load(&format!("output_rate = 2000\n{MINIMAL}")).unwrap_err();
         assert!(err.starts_with("s.toml:1: output_rate: 2000 Hz must divide"), "{err}");
-    }
-
-    #[test]
-    fn a_checks_message_names_its_key_path() {
-        let path = |message: &str| key_named_by(message);
-        assert_eq!(path("duration: 0 s ...").as_deref(), Some("duration"));
-        assert_eq!(path("[motion] speed_kmh: must not be negative").as_deref(), Some("motion.speed_kmh"));
-        assert_eq!(path("[terrain]: give only one of class, gd0, rms").as_deref(), Some("terrain"));
-        let radius = "[[terrain.obstacles]] #3 (half_round) radius: must be positive, got -1";
-        assert_eq!(path(radius).as_deref(), Some("terrain.obstacles[2].radius"));
-        let kind = "[[terrain.obstacles]] #1 type: expected one of half_round, ditch, got 'x'";
-        assert_eq!(path(kind).as_deref(), Some("terrain.obstacles[0].type"));
-        let whole = "[[events]] #2 (fire): needs at";
-        assert_eq!(path(whole).as_deref(), Some("events[1]"));
-        // no key where the message starts otherwise
-        assert_eq!(path("the course is too long"), None);
-        assert_eq!(path("[[events]] #0 (fire) at: ..."), None);
     }
 
     #[test]
