@@ -403,13 +403,18 @@ fn the_modes_take_the_track_smooth() {
             "{name}: surge ζ {}, the controller's {zeta}",
             surge.damping_ratio
         );
-        // the controller is critically damped (ζ = 1): it does not swing
-        if (zeta - 1.0).abs() < 1e-12 {
+        // a pair closer to the real axis than 1e-2·|λ| (ζ > 0.99995, the controller's ζ = 1
+        // among them) does not swing; any other swings at f_n·√(1 − ζ²)
+        let swing = (1.0 - zeta * zeta).max(0.0).sqrt();
+        if swing < 1e-2 {
             assert_eq!(
                 (surge.damped_frequency_hz, surge.decrement),
                 (None, None),
-                "{name}: a critically damped surge listed as swinging"
+                "{name}: a surge of ζ = {zeta} listed as swinging"
             );
+        } else {
+            let f_d = surge.damped_frequency_hz.expect("an underdamped surge swings");
+            assert!((f_d - f_n * swing).abs() < 1e-3 * f_n, "{name}: surge swings at {f_d} Hz");
         }
     }
 }
