@@ -10,7 +10,7 @@ use crate::exposure::{
 };
 use crate::metrics::AxisMetrics;
 use crate::shock::{nrmm_peak_vertical_g, shock_events, ShockEvent, ShockWindow, NRMM_PEAK_LIMIT_G};
-use crate::spinal::{spinal_dose, SpinalDose};
+use crate::spinal::{LumbarResponses, SpinalDose};
 use crate::weighting::Weighting;
 use crate::HumanLoadError;
 
@@ -199,6 +199,15 @@ fn axis(weighting: Weighting, factor: f64, x: &[f64], rate_hz: f64) -> Result<Ax
 /// Evaluates a seat record: ISO 2631-1 metrics per axis, comfort, health, motion sickness,
 /// absorbed power, the NRMM peak and the ISO 2631-5 spinal dose S_ed.
 pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<ComfortReport, HumanLoadError> {
+    evaluate_with_responses(signals, evaluation).map(|(report, _)| report)
+}
+
+/// [`evaluate`], with the lumbar responses behind the spinal dose (seated only), which the
+/// shocks' doses are read off too.
+fn evaluate_with_responses(
+    signals: &SeatSignals,
+    evaluation: &Evaluation,
+) -> Result<(ComfortReport, Option<LumbarResponses>), HumanLoadError> {
     evaluation.validate()?;
     let rate = signals.rate_hz;
     if !(rate.is_finite() && rate >= Weighting::Wk.min_rate_hz()) {
@@ -239,6 +248,10 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
     let duration_s = n as f64 / rate;
     let health = health(&axes, duration_s, evaluation);
 
+    let responses = match evaluation.posture {
+        Posture::Seated => Some(LumbarResponses::of(signals.ax, signals.ay, signals.az, rate)?),
+        Posture::Standing => None,
+    };
     let wf = Weighting::Wf.filter(rate)?.apply(signals.az);
     let motion_sickness_dose_value = (wf.iter().map(|v| v * v).sum::<f64>() / rate).sqrt();
 
@@ -256,11 +269,9 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
         absorbed_power_limit_w: NRMM_LIMIT_W,
         peak_vertical_g: nrmm_peak_vertical_g(signals.az, rate),
         peak_vertical_limit_g: NRMM_PEAK_LIMIT_G,
-        spinal: match evaluation.posture {
-            Posture::Seated => {
-                Some(spinal_dose(signals.ax, signals.ay, signals.az, rate, evaluation.exposure_s)?)
-            }
-            Posture::Standing => None,
+        spinal: match &responses {
+            Some(responses) => Some(responses.dose(evaluation.exposure_s)?),
+            None => None,
         },
         shocks: Vec::new(),
     };
@@ -273,7 +284,7 @@ pub fn evaluate(signals: &SeatSignals, evaluation: &Evaluation) -> Result<Comfor
             return Err(HumanLoadError::Diverged { field, time_s: duration_s });
         }
     }
-    Ok(report)
+    Ok((report, responses))
 }
 
 /// An acceleration channel about rest: its first sample (the static specific force, gravity for
@@ -309,9 +320,9 @@ pub fn evaluate_seat_record(
         wy: angular_velocity.map(|w| w[1]),
         wz: angular_velocity.map(|w| w[2]),
     };
-    let mut report = evaluate(&signals, evaluation)?;
-    if evaluation.posture == Posture::Seated {
-        report.shocks = shock_events(&ax, &ay, &az, rate_hz, shock_windows)?;
+    let (mut report, responses) = evaluate_with_responses(&signals, evaluation)?;
+    if let Some(responses) = &responses {
+        report.shocks = shock_events(&az, rate_hz, responses, shock_windows)?;
     }
     Ok(report)
 }

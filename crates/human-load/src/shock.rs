@@ -11,10 +11,7 @@ use numerics::sos::{AnalogSection, Biquad, Cascade};
 use serde::Serialize;
 
 use crate::evaluate::check_samples;
-use crate::spinal::{
-    acceleration_dose, lumbar_response_horizontal, lumbar_response_vertical, resample_to_spinal_rate,
-    PeakSign, SPINAL_RATE_HZ, STRESS_FACTORS_MPA,
-};
+use crate::spinal::{compression_dose_mpa, LumbarResponses};
 use crate::HumanLoadError;
 
 /// NRMM peak vertical acceleration limit (g).
@@ -76,26 +73,19 @@ pub struct ShockEvent {
     pub compression_dose_mpa: f64,
 }
 
-/// The shocks of a seat record (accelerations without gravity, m/s², at `rate_hz` ≥ 160 Hz), one
-/// per window; a window outside the record gives none.
+/// The shocks of a seat record, one per window; a window outside the record gives none. `az` is
+/// the record's vertical acceleration without gravity (m/s², at `rate_hz` ≥ 160 Hz, finite) and
+/// `responses` its lumbar responses ([`LumbarResponses::of`] of the same record).
 pub fn shock_events(
-    ax: &[f64],
-    ay: &[f64],
     az: &[f64],
     rate_hz: f64,
+    responses: &LumbarResponses,
     windows: &[ShockWindow],
 ) -> Result<Vec<ShockEvent>, HumanLoadError> {
-    for (field, x) in [("az", az), ("ax", ax), ("ay", ay)] {
-        check_samples(field, x, az.len())?;
-    }
+    check_samples("az", az, responses.samples())?;
     let duration = az.len() as f64 / rate_hz;
     let mut lp = butterworth4_lowpass(NRMM_PEAK_LOWPASS_HZ, rate_hz);
     let filtered: Vec<f64> = az.iter().map(|&a| lp.process(a)).collect();
-    let responses = [
-        (lumbar_response_horizontal(&resample_to_spinal_rate(ax, rate_hz)?), PeakSign::Both),
-        (lumbar_response_horizontal(&resample_to_spinal_rate(ay, rate_hz)?), PeakSign::Both),
-        (lumbar_response_vertical(&resample_to_spinal_rate(az, rate_hz)?), PeakSign::Positive),
-    ];
     let mut events = Vec::new();
     for w in windows {
         let (start, end) = (w.start_s.max(0.0), w.end_s.min(duration));
@@ -108,14 +98,7 @@ pub fn shock_events(
             (i0..=i1)
                 .map(|i| (i, filtered[i].abs()))
                 .fold((i0, 0.0), |best, c| if c.1 > best.1 { c } else { best });
-        let dose = |(response, sign): &(Vec<f64>, PeakSign)| {
-            let j0 = ((start * SPINAL_RATE_HZ).ceil() as usize).min(response.len());
-            let j1 = ((end * SPINAL_RATE_HZ).floor() as usize + 1).min(response.len());
-            acceleration_dose(&response[j0..j1], *sign)
-        };
-        let d = [dose(&responses[0]), dose(&responses[1]), dose(&responses[2])];
-        let compression_dose_mpa =
-            d.iter().zip(STRESS_FACTORS_MPA).map(|(v, m)| (m * v).powi(6)).sum::<f64>().powf(1.0 / 6.0);
+        let d = responses.window_doses(start, end);
         events.push(ShockEvent {
             label: w.label.clone(),
             start_s: start,
@@ -124,7 +107,7 @@ pub fn shock_events(
             peak_vertical_g: peak / STANDARD_GRAVITY,
             peak_vertical_limit_g: NRMM_PEAK_LIMIT_G,
             acceleration_dose: PerAxis { x: d[0], y: d[1], z: d[2] },
-            compression_dose_mpa,
+            compression_dose_mpa: compression_dose_mpa(d),
         });
     }
     Ok(events)
@@ -133,6 +116,7 @@ pub fn shock_events(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spinal::STRESS_FACTORS_MPA;
 
     #[test]
     fn each_window_reports_its_own_shock() {
@@ -151,11 +135,11 @@ mod tests {
         let zero = vec![0.0; az.len()];
         let window =
             |label: &str, start_s: f64| ShockWindow { label: label.into(), start_s, end_s: start_s + 2.0 };
+        let responses = LumbarResponses::of(&zero, &zero, &az, rate).unwrap();
         let events = shock_events(
-            &zero,
-            &zero,
             &az,
             rate,
+            &responses,
             &[window("small", 2.5), window("big", 6.5), window("late", 20.0)],
         )
         .unwrap();

@@ -278,45 +278,97 @@ pub fn spinal_dose(
     rate_hz: f64,
     exposure_s: f64,
 ) -> Result<SpinalDose, HumanLoadError> {
+    check_exposure(exposure_s)?;
+    LumbarResponses::of(ax, ay, az, rate_hz)?.dose(exposure_s)
+}
+
+fn check_exposure(exposure_s: f64) -> Result<(), HumanLoadError> {
     if !(exposure_s.is_finite() && exposure_s > 0.0) {
         return Err(HumanLoadError::NotPositive { field: "exposure_s", value: exposure_s });
     }
-    // A non-finite sample must not get through: the responses are NaN from there on, and the z
-    // peak search (compression only) drops a NaN run like a tension run, so S_ed would come out
-    // finite but cover only the record before it.
-    for (field, x) in [("az", az), ("ax", ax), ("ay", ay)] {
-        check_samples(field, x, az.len())?;
+    Ok(())
+}
+
+/// The lumbar responses of a seat record at [`SPINAL_RATE_HZ`]: x and y by
+/// [`lumbar_response_horizontal`], z by [`lumbar_response_vertical`]. The record's dose
+/// ([`LumbarResponses::dose`]) and each shock's ([`LumbarResponses::window_doses`]) are read off
+/// the same responses, which are worth computing only once: the z network is most of the cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LumbarResponses {
+    /// x, y and z, each with the peaks that count towards its dose (z: compression only).
+    axes: [(Vec<f64>, PeakSign); 3],
+    /// Seat samples the responses come from.
+    samples: usize,
+    /// s, the record's length t_m.
+    measured_s: f64,
+}
+
+impl LumbarResponses {
+    /// The responses to a seat record (accelerations in m/s² without gravity at `rate_hz` ≥ 160
+    /// Hz, all finite, ax and ay as long as az).
+    pub fn of(ax: &[f64], ay: &[f64], az: &[f64], rate_hz: f64) -> Result<Self, HumanLoadError> {
+        // A non-finite sample must not get through: the responses are NaN from there on, and the
+        // z peak search (compression only) drops a NaN run like a tension run, so S_ed would come
+        // out finite but cover only the record before it.
+        for (field, x) in [("az", az), ("ax", ax), ("ay", ay)] {
+            check_samples(field, x, az.len())?;
+        }
+        let axes = [
+            (lumbar_response_horizontal(&resample_to_spinal_rate(ax, rate_hz)?), PeakSign::Both),
+            (lumbar_response_horizontal(&resample_to_spinal_rate(ay, rate_hz)?), PeakSign::Both),
+            (lumbar_response_vertical(&resample_to_spinal_rate(az, rate_hz)?), PeakSign::Positive),
+        ];
+        Ok(Self { axes, samples: az.len(), measured_s: az.len() as f64 / rate_hz })
     }
-    let responses = [
-        (lumbar_response_horizontal(&resample_to_spinal_rate(ax, rate_hz)?), PeakSign::Both),
-        (lumbar_response_horizontal(&resample_to_spinal_rate(ay, rate_hz)?), PeakSign::Both),
-        (lumbar_response_vertical(&resample_to_spinal_rate(az, rate_hz)?), PeakSign::Positive),
-    ];
-    let peaks: Vec<Vec<f64>> = responses.iter().map(|(r, s)| response_peaks(r, *s)).collect();
-    let dose = dose_of_peaks;
-    let max = numerics::stats::max_abs;
-    let measured_s = az.len() as f64 / rate_hz;
-    let scale = (exposure_s / measured_s).powf(1.0 / 6.0);
-    let d = [dose(&peaks[0]), dose(&peaks[1]), dose(&peaks[2])];
-    let dd = d.map(|v| v * scale);
-    let sed_mpa =
-        dd.iter().zip(STRESS_FACTORS_MPA).map(|(v, m)| (m * v).powi(6)).sum::<f64>().powf(1.0 / 6.0);
-    if !sed_mpa.is_finite() {
-        return Err(HumanLoadError::Diverged { field: "sed_mpa", time_s: measured_s });
+
+    /// Seat samples the responses come from.
+    pub fn samples(&self) -> usize {
+        self.samples
     }
-    Ok(SpinalDose {
-        standard: "ISO 2631-5:2004",
-        peak_count: PerAxis { x: peaks[0].len(), y: peaks[1].len(), z: peaks[2].len() },
-        max_peak: PerAxis { x: max(&peaks[0]), y: max(&peaks[1]), z: max(&peaks[2]) },
-        acceleration_dose: PerAxis { x: d[0], y: d[1], z: d[2] },
-        measured_s,
-        exposure_s,
-        daily_dose: PerAxis { x: dd[0], y: dd[1], z: dd[2] },
-        sed_mpa,
-        sed_low_mpa: SED_LOW_MPA,
-        sed_high_mpa: SED_HIGH_MPA,
-        sed_risk: SedRisk::of(sed_mpa),
-    })
+
+    /// The record's doses and S_ed, the record standing for `exposure_s` seconds a day.
+    pub fn dose(&self, exposure_s: f64) -> Result<SpinalDose, HumanLoadError> {
+        check_exposure(exposure_s)?;
+        let peaks: Vec<Vec<f64>> = self.axes.iter().map(|(r, s)| response_peaks(r, *s)).collect();
+        let dose = dose_of_peaks;
+        let max = numerics::stats::max_abs;
+        let measured_s = self.measured_s;
+        let scale = (exposure_s / measured_s).powf(1.0 / 6.0);
+        let d = [dose(&peaks[0]), dose(&peaks[1]), dose(&peaks[2])];
+        let dd = d.map(|v| v * scale);
+        let sed_mpa = compression_dose_mpa(dd);
+        if !sed_mpa.is_finite() {
+            return Err(HumanLoadError::Diverged { field: "sed_mpa", time_s: measured_s });
+        }
+        Ok(SpinalDose {
+            standard: "ISO 2631-5:2004",
+            peak_count: PerAxis { x: peaks[0].len(), y: peaks[1].len(), z: peaks[2].len() },
+            max_peak: PerAxis { x: max(&peaks[0]), y: max(&peaks[1]), z: max(&peaks[2]) },
+            acceleration_dose: PerAxis { x: d[0], y: d[1], z: d[2] },
+            measured_s,
+            exposure_s,
+            daily_dose: PerAxis { x: dd[0], y: dd[1], z: dd[2] },
+            sed_mpa,
+            sed_low_mpa: SED_LOW_MPA,
+            sed_high_mpa: SED_HIGH_MPA,
+            sed_risk: SedRisk::of(sed_mpa),
+        })
+    }
+
+    /// Acceleration doses (x, y, z; m/s²) of the responses' samples from `start_s` to `end_s`:
+    /// the peaks inside the window, carrying what came before it.
+    pub fn window_doses(&self, start_s: f64, end_s: f64) -> [f64; 3] {
+        self.axes.each_ref().map(|(response, sign)| {
+            let j0 = ((start_s * SPINAL_RATE_HZ).ceil() as usize).min(response.len());
+            let j1 = ((end_s * SPINAL_RATE_HZ).floor() as usize + 1).min(response.len());
+            acceleration_dose(&response[j0..j1], *sign)
+        })
+    }
+}
+
+/// `(Σ_k (m_k D_k)⁶)^(1/6)` (MPa) of the doses `D_k` (m/s²) of x, y and z.
+pub fn compression_dose_mpa(doses: [f64; 3]) -> f64 {
+    doses.iter().zip(STRESS_FACTORS_MPA).map(|(v, m)| (m * v).powi(6)).sum::<f64>().powf(1.0 / 6.0)
 }
 
 #[cfg(test)]

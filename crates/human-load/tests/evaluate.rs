@@ -97,6 +97,45 @@ fn spinal_dose_is_seated_only_and_null_standing() {
     assert_eq!(standing["axes"], seated["axes"]);
 }
 
+/// A shock window over the whole record holds all its lumbar-response peaks, so its doses are the
+/// record's own acceleration doses (ISO 2631-5's D_k before the daily scaling), to the bit, and its
+/// compression dose is (Σ (m_k D_k)⁶)^(1/6) of them; a window over the record's first half holds
+/// fewer peaks and no larger a dose.
+#[test]
+fn a_shock_window_over_the_whole_record_has_the_records_doses() {
+    let rate = 500.0;
+    let jolt = |i: usize, g: f64| {
+        let t = (i % 1000) as f64 / rate;
+        if t < 0.1 {
+            g * (PI * t / 0.1).sin()
+        } else {
+            0.0
+        }
+    };
+    let az: Vec<f64> = (0..10_000).map(|i| 9.80665 + jolt(i, 12.0)).collect();
+    let ax: Vec<f64> = (0..10_000).map(|i| jolt(i + 300, 3.0)).collect();
+    let ay: Vec<f64> = (0..10_000).map(|i| jolt(i + 600, -2.0)).collect();
+    let windows = [
+        human_load::ShockWindow { label: "all".into(), start_s: 0.0, end_s: 20.0 },
+        human_load::ShockWindow { label: "first half".into(), start_s: 0.0, end_s: 10.0 },
+    ];
+    let report =
+        human_load::evaluate_seat_record(rate, [&ax, &ay, &az], None, &Evaluation::default(), &windows)
+            .unwrap();
+    let spinal = report.spinal.expect("seated");
+    let (all, half) = (&report.shocks[0], &report.shocks[1]);
+    assert_eq!(all.acceleration_dose, spinal.acceleration_dose);
+    let m = human_load::spinal::STRESS_FACTORS_MPA;
+    let d = spinal.acceleration_dose;
+    let sed = ((m[0] * d.x).powi(6) + (m[1] * d.y).powi(6) + (m[2] * d.z).powi(6)).powf(1.0 / 6.0);
+    close(all.compression_dose_mpa, sed, 1e-12, "the whole record's compression dose");
+    for (h, a) in
+        [(half.acceleration_dose.x, d.x), (half.acceleration_dose.y, d.y), (half.acceleration_dose.z, d.z)]
+    {
+        assert!(h > 0.0 && h < a, "half {h} against the whole record's {a}");
+    }
+}
+
 #[test]
 fn rotation_uses_we_on_the_differentiated_angular_velocity() {
     let rate = 400.0;
