@@ -32,9 +32,10 @@ pub struct VehicleParams {
     pub stations: Vec<RoadWheelStationParams>,
     /// m, x shift of the right track's stations relative to the left's (torsion bars side by side).
     pub right_side_x_offset: f64,
-    /// The hull-fixed wheel at the front end of the track run (idler or sprocket).
+    /// The hull-fixed wheel at the front end of the track run (idler or sprocket); an idler's
+    /// centre is where it rests on the left track, at `tensioner.preload` ([`Self::hull_wheels`]).
     pub front_wheel: HullWheelParams,
-    /// The hull-fixed wheel at the rear end of the track run (idler or sprocket).
+    /// The hull-fixed wheel at the rear end of the track run (idler or sprocket), as `front_wheel`.
     pub rear_wheel: HullWheelParams,
     /// The drive sprocket: which of the two it is, and its teeth.
     pub sprocket: SprocketParams,
@@ -91,6 +92,21 @@ impl VehicleParams {
             ));
         }
         self.tensioner.validate()?;
+        if self.tensioner.right_preload.is_some() {
+            let [f, b] = self.hull_wheels(false);
+            let idler = if self.sprocket.end == TrackEnd::Front { b } else { f };
+            crate::error::within_extent("tensioner.right_preload", &[idler.x, idler.z]).map_err(|_| {
+                VehicleError::param(
+                    "tensioner.right_preload",
+                    format!(
+                        "rests the right idler at ({}, {}) m, (preload − right_preload)/stiffness along the axis from the left one's: past {} m of the centre of mass",
+                        idler.x,
+                        idler.z,
+                        crate::error::MAX_EXTENT
+                    ),
+                )
+            })?;
+        }
         if let Some(t) = &self.top_run {
             t.validate()?;
         }
@@ -106,6 +122,20 @@ impl VehicleParams {
     /// Number of road wheels on both sides.
     pub fn wheel_count(&self) -> usize {
         2 * self.stations.len()
+    }
+
+    /// The front and rear hull wheels of the left track or the right. The idler (the one that is
+    /// not the sprocket) rests where its own side's tensioner force puts it: `front_wheel` and
+    /// `rear_wheel` are the left track's, and a right track resting at another force
+    /// (`tensioner.right_preload`) has its idler [`TensionerParams::rest_offset`] from there.
+    pub fn hull_wheels(&self, left: bool) -> [HullWheelParams; 2] {
+        let (dx, dz) = self.tensioner.rest_offset(left);
+        let rested = |w: &HullWheelParams| HullWheelParams { x: w.x + dx, z: w.z + dz, ..*w };
+        if self.sprocket.end == TrackEnd::Front {
+            [self.front_wheel, rested(&self.rear_wheel)]
+        } else {
+            [rested(&self.front_wheel), self.rear_wheel]
+        }
     }
 
     /// m, the radius of the track's pin line round the front and rear hull wheel: round a

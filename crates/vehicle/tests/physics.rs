@@ -504,7 +504,7 @@ type Spoil = fn(&mut vehicle::VehicleParams);
 
 #[test]
 fn sizes_past_any_vehicle_name_the_field() {
-    let cases: [(&str, Spoil); 7] = [
+    let cases: [(&str, Spoil); 8] = [
         ("stations[1].wheel_radius", |v| v.stations[1].wheel_radius = 1e308),
         ("stations[0].wheel_radius", |v| v.stations[0].wheel_radius = vehicle::MAX_ROLLING_RADIUS * 1.01),
         ("track.gauge", |v| v.track.gauge = 1e308),
@@ -512,6 +512,11 @@ fn sizes_past_any_vehicle_name_the_field() {
         ("track.shoe_thickness", |v| v.track.shoe_thickness = vehicle::MAX_ROLLING_RADIUS - 0.2),
         ("front_wheel.x", |v| v.front_wheel.x = -1e308),
         ("driver_seat", |v| v.driver_seat[2] = vehicle::MAX_EXTENT + 1.0),
+        // the right idler rests (preload − right_preload)/stiffness further along the axis
+        ("tensioner.right_preload", |v| {
+            v.tensioner.stiffness = 1e3;
+            v.tensioner.right_preload = Some(v.tensioner.preload - 1e3 * (vehicle::MAX_EXTENT + 10.0));
+        }),
     ];
     for (field, spoil) in cases {
         let mut v = presets::mbt();

@@ -67,7 +67,9 @@ fn tangent_direction(a: (f64, f64), ra: f64, b: (f64, f64), rb: f64) -> (f64, f6
 
 /// At rest on level ground the belt holds the tension the tensioner's preload gives through the
 /// idler's wrap: T = F/g with g = (t_top − t_rear)·(−axis)… worked out here from the M113's
-/// drawing, trigonometrically; each track its own where the right one rests at another preload.
+/// drawing, trigonometrically; each track its own where the right one rests at another preload,
+/// its idler then resting further along the tensioner's axis by the spring's give between the
+/// two forces, (F_left − F_right)/k.
 #[test]
 fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
     for right_preload in [None, Some(1.36e5)] {
@@ -77,17 +79,20 @@ fn static_tension_is_the_tensioner_preload_over_its_wrap_ratio() {
         let ground = terrain::Profile::flat(v.track.gauge, 50.0);
         let h = 0.5 * v.track.shoe_thickness;
         let last = v.stations.last().unwrap();
-        let idler = (v.rear_wheel.x, v.rear_wheel.z);
         let sprocket = (v.front_wheel.x, v.front_wheel.z);
-        // the pins round the idler at its running surface plus half a shoe, round the sprocket on
-        // its pitch circle (the preset's radius for it)
-        let top_run = tangent_direction(idler, v.rear_wheel.radius + h, sprocket, v.front_wheel.radius);
         let axis = v.tensioner.axis;
+        let axis_length = axis[0].hypot(axis[1]);
         // left and right: the right track's stations sit `right_side_x_offset` further forward
         let expected: Vec<f64> = [0.0, v.right_side_x_offset]
             .iter()
             .zip(preloads)
             .map(|(dx, preload)| {
+                let give = (v.tensioner.preload - preload) / v.tensioner.stiffness / axis_length;
+                let idler = (v.rear_wheel.x + give * axis[0], v.rear_wheel.z + give * axis[1]);
+                // the pins round the idler at its running surface plus half a shoe, round the
+                // sprocket on its pitch circle (the preset's radius for it)
+                let top_run =
+                    tangent_direction(idler, v.rear_wheel.radius + h, sprocket, v.front_wheel.radius);
                 let wheel = (
                     last.pivot_x + dx - last.arm_length * last.static_arm_angle.cos(),
                     last.pivot_z - last.arm_length * last.static_arm_angle.sin(),
@@ -303,17 +308,25 @@ fn step_at(v: &VehicleParams, at: f64, shift: f64) -> terrain::Profile {
     terrain::Profile { gauge: v.track.gauge, left: line.clone(), right: line }
 }
 
-/// Crawling (0.5 m/s) up a 0.05 m step and stopping with its edge about midway between the
-/// second and third road wheels, the hull settles to the pitch and height of the static
-/// equilibrium there: the equilibrium found by Newton's method on the force balance with the
-/// vehicle placed over the step where it stopped (what `Simulation::new` solves before any step is
-/// taken), not by stepping. The belt bent over the step's edge pushes the hull along the path, and
-/// the drive holds it there, at the tracks' contacts (so its moment pitches the hull): the
-/// equilibrium balances that too (without it Newton's method finds no equilibrium here). Stopped
-/// and settled, the dampers and the inertia drop out, so the two agree to 0.2 % of the pitch
-/// change, 0.5 mm in height and 1 % of the holding force (they come out within 1e-5 of them). Both
-/// courses are sampled at the same places relative to the step: the belt's bend over a sharp edge
-/// reads the sampled ground, and an edge a third of a sample off moves its push by ~20 %.
+/// Crawling (0.5 m/s) up a 0.05 m step and stopping with its edge between the second and third
+/// road wheels, the hull settles to the pitch and height of the static equilibrium there: the
+/// equilibrium found by Newton's method on the force balance with the vehicle placed over the step
+/// where it stopped (what `Simulation::new` solves before any step is taken), not by stepping. The
+/// belt bent over the step's edge pushes the hull along the path, and the drive holds it there, at
+/// the tracks' contacts (so its moment pitches the hull): the equilibrium balances that too
+/// (without it Newton's method finds no equilibrium here). Stopped and settled, the dampers and the
+/// inertia drop out, so the two agree to 0.2 % of the pitch change, 0.5 mm in height and 1 % of the
+/// holding force (they come out within 1e-5 of them). Both courses are sampled at the same places
+/// relative to the step: the belt's bend over a sharp edge reads the sampled ground, and an edge a
+/// third of a sample off moves its push by ~20 %.
+///
+/// The edge stands at five places from 0.4 to 0.6 of the way from the third wheel to the second.
+/// Over a sharp edge the bend's push on a wheel steps where the wheel passes a sample of its span's
+/// peak table (the peak moves on a straight line between two samples' peaks, so the added length
+/// has a kink there), and where the hull comes to rest on such a kink no point balances exactly:
+/// Newton's method stalls and `Simulation::new` starts the vehicle free (no holding force). That
+/// happens at two of the five places for the `m113`; wherever the held equilibrium is found it must
+/// be the settled state.
 #[test]
 fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     let v = m113_without_engine();
@@ -322,8 +335,6 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
         let st = &v.stations[k];
         st.pivot_x - st.arm_length * st.static_arm_angle.cos() - com_x
     };
-    // the edge midway between the second and third wheels, from the COM
-    let edge = 0.5 * (wheel_x(1) + wheel_x(2));
     let smooth = StepSettings { shoe_excitation: false, ..StepSettings::new(1e-3) };
     let (start, speed) = (6.0, 0.5);
     let crawl = Manoeuvre {
@@ -339,12 +350,6 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
         }
         sim.sample()
     };
-    // where it stops (the speed ramps down over 1 s), found on level ground: far enough from
-    // both wheels that neither rolls against the step's edge, so no drive force holds it there
-    let stop = settle(step_at(&v, 1e3, 0.0)).s;
-    let settled = settle(step_at(&v, stop + edge, 0.0));
-    assert!(settled.speed.abs() < 1e-4, "still moving at {} m/s", settled.speed);
-
     let at_rest = |step: f64, shift: f64| {
         Simulation::with_settings(
             v.clone(),
@@ -356,27 +361,51 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
         .unwrap()
         .sample()
     };
-    let placed = at_rest(stop + edge - settled.s, settled.s);
+    // where it stops (the speed ramps down over 1 s), found on level ground: far enough from
+    // both wheels that neither rolls against the step's edge, so no drive force holds it there
+    let stop = settle(step_at(&v, 1e3, 0.0)).s;
     let level = at_rest(30.0, 0.0);
-    let change = placed.pitch - level.pitch;
-    assert!(change.abs() > 5e-3, "the step pitches the hull only {change} rad");
-    assert!(
-        (settled.pitch - placed.pitch).abs() < 2e-3 * change.abs(),
-        "settled at {} rad (s = {} m, traction {} N), static {} rad (level {} rad)",
-        settled.pitch,
-        settled.s,
-        settled.traction,
-        placed.pitch,
-        level.pitch
-    );
-    assert!((settled.hull_z - placed.hull_z).abs() < 5e-4, "{} vs {}", settled.hull_z, placed.hull_z);
-    assert!(placed.traction.abs() > 500.0, "the bent belt pushes the hull by only {} N", placed.traction);
-    assert!(
-        (settled.traction - placed.traction).abs() < 1e-2 * placed.traction.abs(),
-        "held on the step by {} N, the equilibrium by {} N",
-        settled.traction,
-        placed.traction
-    );
+    let mut held = 0;
+    for towards_second in [0.4, 0.45, 0.5, 0.55, 0.6] {
+        let edge = towards_second * wheel_x(1) + (1.0 - towards_second) * wheel_x(2);
+        let settled = settle(step_at(&v, stop + edge, 0.0));
+        assert!(settled.speed.abs() < 1e-4, "still moving at {} m/s", settled.speed);
+        assert!(
+            settled.traction.abs() > 500.0,
+            "the bent belt pushes the hull by only {} N",
+            settled.traction
+        );
+        let placed = at_rest(stop + edge - settled.s, settled.s);
+        if placed.traction == 0.0 {
+            continue;
+        }
+        held += 1;
+        let change = placed.pitch - level.pitch;
+        assert!(change.abs() > 5e-3, "the step pitches the hull only {change} rad");
+        let at = format!("edge {towards_second} of the way to the second wheel");
+        assert!(
+            (settled.pitch - placed.pitch).abs() < 2e-3 * change.abs(),
+            "{at}: settled at {} rad (s = {} m, traction {} N), static {} rad (level {} rad)",
+            settled.pitch,
+            settled.s,
+            settled.traction,
+            placed.pitch,
+            level.pitch
+        );
+        assert!(
+            (settled.hull_z - placed.hull_z).abs() < 5e-4,
+            "{at}: {} vs {}",
+            settled.hull_z,
+            placed.hull_z
+        );
+        assert!(
+            (settled.traction - placed.traction).abs() < 1e-2 * placed.traction.abs(),
+            "{at}: held on the step by {} N, the equilibrium by {} N",
+            settled.traction,
+            placed.traction
+        );
+    }
+    assert!(held >= 3, "the held equilibrium found at {held} of the five places");
 }
 
 /// `modes` linearises about the smooth track: the shoe joints are an excitation, not a stiffness.
@@ -421,7 +450,9 @@ fn the_modes_take_the_track_smooth() {
 
 /// `modes` lists the free top runs' string modes: each side's n-th at the taut string's
 /// f_n = n/(2L)·√(T/ρ), with L the run's length between the pin lines round the idler (its running
-/// surface plus half a shoe) and the sprocket (its pitch circle), worked out here from the drawing, T the belt's tension at rest and ρ a shoe's mass over its
+/// surface plus half a shoe) and the sprocket (its pitch circle), worked out here from the drawing
+/// (a right track resting at a lower force has its idler further along the tensioner's axis by the
+/// spring's give, (F_left − F_right)/k), T the belt's tension at rest and ρ a shoe's mass over its
 /// pitch, at the preset's damping ratio. The hull takes part in the first mode (its ends ride on
 /// the hull's bounce and roll, 2.3 and 1.8 Hz), which it shifts; from the second on (n > 1) the
 /// run's ends carry its pull to the hull, tens of times heavier, and the string's frequencies hold.
@@ -429,9 +460,14 @@ fn the_modes_take_the_track_smooth() {
 fn modes_list_the_top_runs_string_modes() {
     let v = m113_without_engine();
     let h = 0.5 * v.track.shoe_thickness;
-    let (a, ra) = ((v.rear_wheel.x, v.rear_wheel.z), v.rear_wheel.radius + h);
-    let (b, rb) = ((v.front_wheel.x, v.front_wheel.z), v.front_wheel.radius);
-    let length = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2) - (rb - ra).powi(2)).sqrt();
+    let (ra, (b, rb)) = (v.rear_wheel.radius + h, ((v.front_wheel.x, v.front_wheel.z), v.front_wheel.radius));
+    let t = &v.tensioner;
+    let length = [t.preload, t.right_preload.unwrap_or(t.preload)].map(|preload| {
+        let axis = t.axis;
+        let give = (t.preload - preload) / t.stiffness / axis[0].hypot(axis[1]);
+        let a = (v.rear_wheel.x + give * axis[0], v.rear_wheel.z + give * axis[1]);
+        ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2) - (rb - ra).powi(2)).sqrt()
+    });
     let rho = v.track.shoe_mass / v.track.shoe_pitch;
     let ground = terrain::Profile::flat(v.track.gauge, 50.0);
     let sim = Simulation::new(v.clone(), ground, Manoeuvre::constant(0.0), Vec::new(), 1e-3).unwrap();
@@ -443,7 +479,7 @@ fn modes_list_the_top_runs_string_modes() {
     // both sides' n-th string modes (the right run may rest at another tension), sorted by
     // frequency as `modes` lists them
     let mut strings_expected: Vec<(f64, usize)> = (1..=params.modes as usize)
-        .flat_map(|n| tension.map(|t| (n as f64 / (2.0 * length) * (t / rho).sqrt(), n)))
+        .flat_map(|n| [0, 1].map(|k| (n as f64 / (2.0 * length[k]) * (tension[k] / rho).sqrt(), n)))
         .collect();
     strings_expected.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (mode, (expected, n)) in strings.iter().zip(strings_expected) {

@@ -57,6 +57,16 @@ impl TensionerParams {
         }
     }
 
+    /// m (hull x, z): how much further along the axis the idler rests on the left track or the
+    /// right than the vehicle's idler centre, which is where the left one rests, at `preload`. The
+    /// same spring resting at a side's own force `F` is `(preload − F)/stiffness` longer; zero on
+    /// the left and wherever both tracks rest at `preload`.
+    pub fn rest_offset(&self, left: bool) -> (f64, f64) {
+        let extension = (self.preload - self.preload_on(left)) / self.stiffness;
+        let (ax, az) = self.unit_axis();
+        (extension * ax, extension * az)
+    }
+
     /// The unit axis.
     pub(crate) fn unit_axis(&self) -> (f64, f64) {
         let n = self.axis[0].hypot(self.axis[1]);

@@ -149,7 +149,8 @@ impl MassLayout {
                 let theta = st.static_arm_angle;
                 centres.push((pivot.x - st.arm_length * theta.cos(), pivot.z - st.arm_length * theta.sin()));
             }
-            for hw in [&vehicle.front_wheel, &vehicle.rear_wheel] {
+            let [f, b] = vehicle.hull_wheels(left);
+            for hw in [&f, &b] {
                 points.push((hw.mass, Vector3::new(hw.x, y, hw.z)));
             }
             // the ground run: between the first and last wheel centres, and a wheel radius beyond
@@ -171,7 +172,6 @@ impl MassLayout {
             track_per_road_wheel = on_ground / n as f64;
             // the rest along the top run, round the two hull wheels and down the end spans, at
             // the track's pitch line
-            let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
             let [fr, br] = vehicle.hull_wheel_pitch_radii();
             let (fc, bc) = ((f.x, f.z), (b.x, b.z));
             let wr = track.pin_line_radius(radius);
@@ -224,13 +224,13 @@ fn belt_side(
 ) -> BeltSide {
     let track = &vehicle.track;
     let at = |p: &HullWheelParams| (p.x - com.x, p.z - com.z);
-    let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
+    let [f, b] = vehicle.hull_wheels(side[0].left);
     let pitch_radii = vehicle.hull_wheel_pitch_radii();
     let geometry = BeltGeometry {
         first_wheel,
-        front: at(f),
+        front: at(&f),
         front_radius: pitch_radii[0],
-        rear: at(b),
+        rear: at(&b),
         rear_radius: pitch_radii[1],
         road_wheels: side
             .iter()
@@ -319,7 +319,7 @@ fn top_run(
 ) -> Option<Box<TopRun>> {
     let params = vehicle.top_run.as_ref()?;
     let track = &vehicle.track;
-    let (f, b) = (&vehicle.front_wheel, &vehicle.rear_wheel);
+    let [f, b] = vehicle.hull_wheels(left);
     let (front, rear) = ((f.x - com.x, f.z - com.z), (b.x - com.x, b.z - com.z));
     let [fr, br] = vehicle.hull_wheel_pitch_radii();
     let y = if left { 0.5 } else { -0.5 } * track.gauge - com.y;
@@ -426,11 +426,13 @@ impl Model {
             clear_above: if left { &terrain.left } else { &terrain.right }.max_elevation() + radius,
             envelope: envelope_of(left, radius),
         };
+        let [[front_left, rear_left], [front_right, rear_right]] =
+            [true, false].map(|left| vehicle.hull_wheels(left));
         let hull_wheels = [
-            hw(&vehicle.front_wheel, outer[0], true),
-            hw(&vehicle.front_wheel, outer[0], false),
-            hw(&vehicle.rear_wheel, outer[1], true),
-            hw(&vehicle.rear_wheel, outer[1], false),
+            hw(&front_left, outer[0], true),
+            hw(&front_right, outer[0], false),
+            hw(&rear_left, outer[1], true),
+            hw(&rear_right, outer[1], false),
         ];
         let build_envelopes = || -> Vec<terrain::RollingEnvelope> {
             let line = |left: bool| if left { &terrain.left } else { &terrain.right };

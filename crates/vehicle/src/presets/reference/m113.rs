@@ -82,7 +82,12 @@ pub fn m113() -> VehicleParams {
             radius: 0.154 / (2.0 * (std::f64::consts::PI / 10.0).sin()),
             mass: SPROCKET_MASS,
         },
-        rear_wheel: HullWheelParams { x: -3.95, z: -0.12, radius: 0.255, mass: IDLER_MASS },
+        // the left idler where it rests: Chrono's idler location (−3.95, −0.12) is its carrier's
+        // design place, with the tensioner 0.5 m long; the carrier slides along x, and at rest the
+        // tensioner's law 2e4 − 1e6·(l − 0.75) N (below) pushes 183 kN at l = 0.587 m, so the
+        // idler rests 0.087 m further back (the right one, at 136 kN, 0.047 m further still:
+        // `VehicleParams::hull_wheels`)
+        rear_wheel: HullWheelParams { x: -4.037, z: -0.12, radius: 0.255, mass: IDLER_MASS },
         sprocket: SprocketParams { end: TrackEnd::Front, teeth: 10 },
         // Chrono's tensioner force at rest on level ground: its law 2e4 − 1e6·(l − 0.75) N, fitted
         // at l = 0.5 m, less what the loop lets the idler back, the left track's 63 shoes to
