@@ -42,7 +42,7 @@ fn bad_input_names_the_flag_and_creates_nothing() {
 /// A coarse but real search over 0.5 to 3 in of NRMM roughness on both presets, one seed, 60 m
 /// runs at 1 ms: rougher ground must not allow a higher ride-limited speed (the NRMM curve falls),
 /// and 3 in must not be above the range. The range starts at the command's default 2 km/h: the
-/// m113 preset's limit on 2 and 3 in lies at 2 to 3 km/h (docs/ride-limit.md). The curve file
+/// m113 preset's limit on 2 and 3 in lies at 7 and 3.5 km/h (docs/ride-limit.md). The curve file
 /// holds every run of the search, the plot both panels.
 #[test]
 fn rougher_ground_gives_a_lower_ride_limited_speed_on_both_presets() {
