@@ -92,20 +92,18 @@ impl VehicleParams {
             ));
         }
         self.tensioner.validate()?;
-        if self.tensioner.right_preload.is_some() {
-            let [f, b] = self.hull_wheels(false);
-            let idler = if self.sprocket.end == TrackEnd::Front { b } else { f };
-            crate::error::within_extent("tensioner.right_preload", &[idler.x, idler.z]).map_err(|_| {
-                VehicleError::param(
-                    "tensioner.right_preload",
-                    format!(
-                        "rests the right idler at ({}, {}) m, (preload − right_preload)/stiffness along the axis from the left one's: past {} m of the centre of mass",
-                        idler.x,
-                        idler.z,
-                        crate::error::MAX_EXTENT
-                    ),
-                )
-            })?;
+        // the sprocket is checked above, so a right hull wheel past the extent is its idler
+        let right = self.hull_wheels(false);
+        if let Some(idler) = right.iter().find(|w| crate::error::within_extent("", &[w.x, w.z]).is_err()) {
+            return Err(VehicleError::param(
+                "tensioner.right_preload",
+                format!(
+                    "rests the right idler at ({}, {}) m, (preload − right_preload)/stiffness along the axis from the left one's: past {} m of the centre of mass",
+                    idler.x,
+                    idler.z,
+                    crate::error::MAX_EXTENT
+                ),
+            ));
         }
         if let Some(t) = &self.top_run {
             t.validate()?;
