@@ -92,8 +92,13 @@ pub struct Geometry {
     pub gauge: f64,
     pub right_side_x_offset: f64,
     pub stations: Vec<Station>,
+    /// The left track's front and rear hull wheels.
     pub front_wheel: HullWheel,
     pub rear_wheel: HullWheel,
+    /// The right track's: a track resting at a lower force than the left has its idler further
+    /// along its tensioner's axis (`vehicle::VehicleParams::hull_wheels`).
+    pub right_front_wheel: HullWheel,
+    pub right_rear_wheel: HullWheel,
     pub gun: Option<Gun>,
 }
 
@@ -113,6 +118,8 @@ impl Geometry {
         });
         let z_turret_ring = gun.map(|g| (g.turret_axis[2] - TRUNNION_ABOVE_RING).max(z_bottom));
         let wheel = |w: &vehicle::HullWheelParams| HullWheel { x: w.x, z: w.z, radius: w.radius };
+        let [front_wheel, rear_wheel] = params.hull_wheels(true).map(|w| wheel(&w));
+        let [right_front_wheel, right_rear_wheel] = params.hull_wheels(false).map(|w| wheel(&w));
         Self {
             name: params.name.clone(),
             hull: HullBox {
@@ -138,8 +145,10 @@ impl Geometry {
                     wheel_radius: s.wheel_radius,
                 })
                 .collect(),
-            front_wheel: wheel(&params.front_wheel),
-            rear_wheel: wheel(&params.rear_wheel),
+            front_wheel,
+            rear_wheel,
+            right_front_wheel,
+            right_rear_wheel,
             gun,
         }
     }
@@ -229,8 +238,12 @@ impl Meta {
         s_range: (f64, f64),
     ) -> Self {
         let geometry = Geometry::of(params);
-        let reach_ahead = geometry.front_wheel.x + geometry.front_wheel.radius - geometry.com[0];
-        let reach_behind = geometry.com[0] - (geometry.rear_wheel.x - geometry.rear_wheel.radius);
+        let front = [geometry.front_wheel, geometry.right_front_wheel];
+        let rear = [geometry.rear_wheel, geometry.right_rear_wheel];
+        let reach_ahead =
+            front.iter().map(|w| w.x + w.radius).fold(f64::NEG_INFINITY, f64::max) - geometry.com[0];
+        let reach_behind =
+            geometry.com[0] - rear.iter().map(|w| w.x - w.radius).fold(f64::INFINITY, f64::min);
         let terrain = TerrainStrip::of(
             profile,
             s_range.0 - reach_behind.max(0.5 * geometry.hull.length),
@@ -689,6 +702,25 @@ mod tests {
 
     /// A hull thrown off to s = 1e300 (a vehicle of 1e-300 kg drove there) once overflowed the
     /// sample count; the strip stays bounded and starts where the drive did.
+    /// Each track's hull wheels are drawn where it has them: the `m113`'s right track rests at
+    /// 136 kN against the left's 183 kN, so its idler stands the spring's give between the two
+    /// (47 kN over Chrono's 1e6 N/m, 0.047 m) further back along the tensioner's axis (hull −x);
+    /// the sprockets stand together.
+    #[test]
+    fn each_track_is_drawn_over_its_own_hull_wheels() {
+        let params = vehicle::presets::m113();
+        let g = Geometry::of(&params);
+        let give = (183e3 - 136e3) / 1e6;
+        assert_eq!(g.rear_wheel.x, params.rear_wheel.x);
+        assert!(
+            (g.right_rear_wheel.x - (params.rear_wheel.x - give)).abs() < 1e-12,
+            "{}",
+            g.right_rear_wheel.x
+        );
+        assert_eq!((g.right_rear_wheel.z, g.right_rear_wheel.radius), (g.rear_wheel.z, g.rear_wheel.radius));
+        assert_eq!(g.right_front_wheel, g.front_wheel);
+    }
+
     #[test]
     fn a_strip_over_an_absurd_span_stays_bounded() {
         let profile = terrain::Profile::flat(2.9, 100.0);
