@@ -150,16 +150,22 @@ def vibration_sources(rec, lo_d, hi_d):
     centre of mass's vertical acceleration, and of the hull's pitch and roll accelerations (each
     differentiated twice from the 1 kHz record, band-passed by a 4th-order Butterworth, zero
     phase), over the distance window. The seat sits 2 m ahead of and 0.5 m beside the centre of
-    mass in both models, so fz ≈ heave − 2·pitch + 0.5·roll accelerations (pitch positive nose down)."""
+    mass in both models, so fz ≈ heave − 2·pitch + 0.5·roll accelerations (pitch positive nose down).
+    With them, the correlation coefficients of the band-passed heave with the pitch and with the
+    roll: near ±1 where one tone in a fixed shape drives all three (they then add at the seat or
+    cancel there, as that shape has it), near 0 where they come from sources of their own."""
     rate = rate_of(rec)
     w = span(rec["d"], lo_d, hi_d)
     second = {k: np.gradient(np.gradient(rec[k], rec["t"]), rec["t"]) for k in ("z", "pitch", "roll")}
     out = []
     for lo, hi in SOURCE_BANDS:
         sos = signal.butter(4, [lo, hi], btype="band", fs=rate, output="sos")
+        passed = {k: signal.sosfiltfilt(sos, x)[w] for k, x in second.items()}
         band = lambda x: float(np.std(signal.sosfiltfilt(sos, x)[w]))
+        corr = lambda k: float(np.corrcoef(passed["z"], passed[k])[0, 1])
         out.append({"band_hz": [lo, hi], "fz": band(rec["fz"]), "heave": band(second["z"]),
-                    "pitch": band(second["pitch"]), "roll": band(second["roll"])})
+                    "pitch": band(second["pitch"]), "roll": band(second["roll"]),
+                    "heave_pitch_corr": corr("pitch"), "heave_roll_corr": corr("roll")})
     return out
 
 
@@ -395,13 +401,16 @@ def main():
         "",
     ]
     lines += ["Where the seat's vertical vibration comes from (r.m.s. per band: seat fz, the centre of mass's "
-              "vertical acceleration, the hull's pitch and roll accelerations; m/s², rad/s²):", "",
-              "| case | band (Hz) | fz Chrono / trackride | heave | pitch | roll |", "|---|---|---|---|---|---|"]
+              "vertical acceleration, the hull's pitch and roll accelerations; m/s², rad/s²; and the "
+              "correlation coefficients of the band's heave with its pitch and with its roll):", "",
+              "| case | band (Hz) | fz Chrono / trackride | heave | pitch | roll | corr. heave, pitch | "
+              "corr. heave, roll |", "|---|---|---|---|---|---|---|---|"]
     for case in ("flat_10", "random_10"):
         for c, t in zip(ch_info[case]["sources"], tr_info[case]["sources"]):
             lo, hi = c["band_hz"]
             lines.append(f"| {case} | {lo:g}-{hi:g} | " + " | ".join(
-                f"{fmt(c[k])} / {fmt(t[k])}" for k in ("fz", "heave", "pitch", "roll")) + " |")
+                f"{fmt(c[k])} / {fmt(t[k])}" for k in ("fz", "heave", "pitch", "roll")) + " | " + " | ".join(
+                f"{c[k]:+.2f} / {t[k]:+.2f}" for k in ("heave_pitch_corr", "heave_roll_corr")) + " |")
     lines.append("")
     m = modes(binary)
     if m:

@@ -19,19 +19,61 @@
 //! pin line on the ground (the ground's rolling envelope for half a shoe's thickness), so a string
 //! lying on level ground touches it everywhere and stands above nothing. Where nothing stands above
 //! the chord the entry is empty (its height −∞), so one comparison rejects it; each entry keeps its
-//! faded rise r. Between two samples the peak moves on the straight line from one sample's to the
-//! next one's (on the pin line itself where the two are neighbouring samples of it), so that the
-//! bend over it changes with the span's place without a step, and the look-up gives the rate at
-//! which it moves; next to an empty entry the other's peak stands still while its rise goes to 0 at
-//! the empty one, and the line's first and last samples are empty (off the line there is nothing),
-//! so the rise never steps. The stepping code then takes the string's bend over P with the span's
-//! actual ends.
+//! faded rise r. Between two samples the peak moves from one sample's to the next one's on a
+//! monotone cubic (Hermite, with the samples' slopes the harmonic mean of the differences either
+//! side, 0 where they differ in sign: Fritsch and Butland, SIAM J. Sci. Stat. Comput. 5, 1984), so
+//! that its place and height change with the span's place with a rate that never steps: the bend
+//! over it, and the push the bend gives the rear wheel with it, are then continuous. On a
+//! neighbouring pair of the pin line's samples (a peak passing along a crest, or held at a corner
+//! and stepping to the next sample) both slopes are 0 for the place and the height alike, so the
+//! peak moves on the straight line between the two. The faded rise moves on such a cubic too (the
+//! bend is faded in by it, so its rate is in the push). The look-up gives the rates. Next to an
+//! empty entry the other's peak stands still while its rise goes to 0 at the empty one, and the
+//! line's first and last samples are empty (off the line there is nothing), so the rise never
+//! steps.
 //!
 //! One point stands for the whole ground under the span: over two bumps between the same wheels
 //! the string's length and pull are those over the higher one alone.
 
+use numerics::lanes::Lane;
+
 use crate::envelope::RollingEnvelope;
 use crate::profile::CellGrid;
+
+/// One [`SpanPeaks`] entry, for the rear end between a sample and the next: the peak's place along
+/// the line, its height and its faded rise above the chord, each as the coefficients of a cubic in
+/// how far the end is between the two (1, from 0 at the sample before; see [`cubic`]).
+pub type PeakEntry = [[f64; 4]; 3];
+
+/// The value of the cubic `c` (c₀ + c₁t + c₂t² + c₃t³) at `t`, and its rate with the span's place
+/// (its rate with t times `per_metre`), on one value or on lanes: the one statement [`SpanPeaks::at`]
+/// and the lanes both take.
+#[inline(always)]
+pub fn cubic<T: Lane>([c0, c1, c2, c3]: [T; 4], t: T, per_metre: T) -> (T, T) {
+    // Horner's steps, whose rates with t follow them: (c₀ + t·b)' = b + t·b', b = c₁ + t·a,
+    // b' = a + t·c₃
+    let a = c2 + t * c3;
+    let b = c1 + t * a;
+    (c0 + t * b, (b + t * (a + t * c3)) * per_metre)
+}
+
+/// The Hermite cubic from `a` to `b` over one interval with slopes `ma` and `mb` (per interval) at
+/// its ends, as [`cubic`]'s coefficients.
+fn hermite(a: f64, b: f64, ma: f64, mb: f64) -> [f64; 4] {
+    let rise = b - a;
+    [a, ma, 3.0 * rise - 2.0 * ma - mb, ma + mb - 2.0 * rise]
+}
+
+/// The slope at a sample between differences `before` and `after` (per interval) that keeps a
+/// Hermite cubic within the samples on either side (Fritsch and Butland): their harmonic mean, 0
+/// where they differ in sign or one is 0.
+fn monotone_slope(before: f64, after: f64) -> f64 {
+    if before * after > 0.0 {
+        2.0 * before * after / (before + after)
+    } else {
+        0.0
+    }
+}
 
 /// m, how far above the chord a sample must stand to count: far below anything a track feels,
 /// far above the rounding of a chord along a sloping line.
@@ -44,19 +86,27 @@ pub struct SpanPeaks {
     inv_ds: f64,
     /// m, the span's length.
     span: f64,
-    /// Per sample, for the rear end between it and the next sample: the peak's place along the
-    /// line, its height (−∞ where none) and how far it stands above the chord, faded next to the
-    /// ends (0 where none), each at the sample and its change to the next.
-    intervals: Vec<[f64; 6]>,
+    /// Per sample, for the rear end between it and the next sample ([`PeakEntry`]): the peak's
+    /// place along the line, its height (−∞ where none) and how far it stands above the chord,
+    /// faded next to the ends (0 where none).
+    intervals: Vec<PeakEntry>,
 }
 
 impl SpanPeaks {
     /// An [`Self::interval`] entry without a peak (its height −∞).
-    pub const NONE: [f64; 6] = [0.0, 0.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0];
+    pub const NONE: PeakEntry = [[0.0; 4], [f64::NEG_INFINITY, 0.0, 0.0, 0.0], [0.0; 4]];
 
     /// The peaks of `line` (a pin line, on its own samples) under spans `span` long (m, positive)
     /// with `margin` (m, under half the span) held at each end.
     pub fn new(line: &RollingEnvelope, span: f64, margin: f64) -> Self {
+        let mut intervals = Vec::new();
+        let CellGrid { s0, inv_ds, .. } = Self::append(line, span, margin, &mut intervals);
+        SpanPeaks { s0, inv_ds, span, intervals }
+    }
+
+    /// [`Self::new`]'s entries, appended to `out` (for tables kept end to end), and the grid they
+    /// lie on from where they start there.
+    pub fn append(line: &RollingEnvelope, span: f64, margin: f64, out: &mut Vec<PeakEntry>) -> CellGrid {
         assert!(span.is_finite() && span > 0.0, "span must be positive");
         assert!(margin >= 0.0 && 2.0 * margin < span, "margin must be under half the span");
         let grid = line.grid();
@@ -117,20 +167,48 @@ impl SpanPeaks {
             *last = empty(s0 + (nodes - 1) as f64 * ds);
         }
         // next to a sample without a peak, the other's stands still while its rise goes to 0 at
-        // the empty one
-        let intervals = peaks
-            .windows(2)
-            .map(|pair| {
-                let ((u0, z0, r0), (u1, z1, r1)) = (pair[0], pair[1]);
-                match (z0 == f64::NEG_INFINITY, z1 == f64::NEG_INFINITY) {
-                    (false, false) => [u0, u1 - u0, z0, z1 - z0, r0, r1 - r0],
-                    (false, true) => [u0, 0.0, z0, 0.0, r0, -r0],
-                    (true, false) => [u1, 0.0, z1, 0.0, 0.0, r1],
-                    (true, true) => Self::NONE,
+        // the empty one: each interval's place, height and rise at its two ends
+        let ends = |k: usize| -> Option<[(f64, f64); 3]> {
+            let ((u0, z0, r0), (u1, z1, r1)) = (peaks[k], peaks[k + 1]);
+            match (z0 == f64::NEG_INFINITY, z1 == f64::NEG_INFINITY) {
+                (false, false) => Some([(u0, u1), (z0, z1), (r0, r1)]),
+                (false, true) => Some([(u0, u0), (z0, z0), (r0, 0.0)]),
+                (true, false) => Some([(u1, u1), (z1, z1), (0.0, r1)]),
+                (true, true) => None,
+            }
+        };
+        // the place's, the height's and the rise's slope at the sample between two intervals,
+        // shared by both where they meet there (not across an empty sample between two peaks,
+        // where the rise is 0 and the peak moves from one to the other at once)
+        let slope = |before: Option<[(f64, f64); 3]>, after: Option<[(f64, f64); 3]>| -> [f64; 3] {
+            let (Some(before), Some(after)) = (before, after) else { return [0.0; 3] };
+            std::array::from_fn(|q| {
+                let ((a0, a1), (b0, b1)) = (before[q], after[q]);
+                if a1 == b0 {
+                    monotone_slope(a1 - a0, b1 - b0)
+                } else {
+                    0.0
                 }
             })
-            .collect();
-        SpanPeaks { s0, inv_ds: 1.0 / ds, span, intervals }
+        };
+        let count = nodes - 1;
+        out.reserve(count);
+        let start = out.len();
+        let (mut this, mut slope_before) = (if count > 0 { ends(0) } else { None }, [0.0; 3]);
+        for k in 0..count {
+            let next = if k + 1 < count { ends(k + 1) } else { None };
+            let slope_after = slope(this, next);
+            out.push(match this {
+                Some([(u0, u1), (z0, z1), (r0, r1)]) => [
+                    hermite(u0, u1, slope_before[0], slope_after[0]),
+                    hermite(z0, z1, slope_before[1], slope_after[1]),
+                    hermite(r0, r1, slope_before[2], slope_after[2]),
+                ],
+                None => Self::NONE,
+            });
+            (this, slope_before) = (next, slope_after);
+        }
+        CellGrid { s0, inv_ds: 1.0 / ds, last: (out.len() - start) as f64 }
     }
 
     /// m, the span's length the peaks were found for.
@@ -145,21 +223,36 @@ impl SpanPeaks {
     /// rise never steps; none between two empty samples, and off the line's samples.
     #[inline(always)]
     pub fn at(&self, s: f64) -> [f64; 6] {
-        let ([u, du, z, dz, r, dr], f) = self.interval(s);
-        let g = self.inv_ds;
-        [u + f * du, du * g, z + f * dz, dz * g, r + f * dr, dr * g]
+        Self::peak_in(self.grid(), &self.intervals, s)
+    }
+
+    /// [`Self::at`] on a table's entries `entries` (its [`Self::entries`], or what
+    /// [`Self::append`] appended) on their grid `grid`.
+    #[inline(always)]
+    pub fn peak_in(grid: CellGrid, entries: &[PeakEntry], s: f64) -> [f64; 6] {
+        let ([place, height, rise], t) = Self::entry_in(grid, entries, s);
+        let g = grid.inv_ds;
+        let (u, du) = cubic(*place, t, g);
+        let (z, dz) = cubic(*height, t, g);
+        let (r, dr) = cubic(*rise, t, g);
+        [u, du, z, dz, r, dr]
     }
 
     /// What [`Self::at`] interpolates, for callers that do it on lanes: the entry of the samples
-    /// either side of `s` (each of place, height and rise at the sample before, then its change to
-    /// the next; an entry without a peak off the line's samples) and how far `s` is between them
-    /// (1, from 0 at the one before).
+    /// either side of `s` ([`PeakEntry`]; an entry without a peak off the line's samples) and how
+    /// far `s` is between them (1, from 0 at the one before).
     #[inline(always)]
-    pub fn interval(&self, s: f64) -> (&[f64; 6], f64) {
-        let x = self.grid().cell_coordinate(s);
+    pub fn interval(&self, s: f64) -> (&PeakEntry, f64) {
+        Self::entry_in(self.grid(), &self.intervals, s)
+    }
+
+    /// [`Self::interval`] on a table's entries `entries` on their grid `grid`.
+    #[inline(always)]
+    fn entry_in(grid: CellGrid, entries: &[PeakEntry], s: f64) -> (&PeakEntry, f64) {
+        let x = grid.cell_coordinate(s);
         // through u32, whose saturating conversion is a clamp (NaN to 0)
         let k = x as u32 as usize;
-        match self.intervals.get(k) {
+        match entries.get(k) {
             Some(entry) if x >= 0.0 => (entry, x - k as f64),
             _ => (&Self::NONE, 0.0),
         }
@@ -173,7 +266,7 @@ impl SpanPeaks {
     }
 
     /// The entries of [`Self::grid`], as [`Self::interval`] gives them.
-    pub fn entries(&self) -> &[[f64; 6]] {
+    pub fn entries(&self) -> &[PeakEntry] {
         &self.intervals
     }
 }
@@ -230,15 +323,19 @@ mod tests {
         }
     }
 
-    /// Between two samples the peak lies on the line from one sample's peak to the next one's, in
-    /// proportion to where the span's rear end stands, and moves at their difference over the
-    /// spacing; on a smooth bump's cap the two are neighbouring points of the line.
+    /// Between two samples the peak moves from one sample's peak to the next one's: at a sample
+    /// it is that sample's, between two it stays between theirs (a monotone cubic does not
+    /// overshoot), on a smooth bump's cap, where the two are neighbouring points of the line, it
+    /// stays on the line to within its chord's sag between two samples, its rates are the change
+    /// of its place and height (central differences), and they never step across a sample, nor
+    /// does the rise.
     #[test]
     fn between_samples_the_peak_moves_from_one_samples_to_the_next() {
         let ds = 0.05;
         let cap = |s: f64| 0.2 * (1.0 - ((s - 10.0) / 0.6).powi(2)).max(0.0);
-        let peaks = SpanPeaks::new(&line(cap, 20.0, ds), 1.0, 0.08);
-        let mut moved = 0;
+        let pin = line(cap, 20.0, ds);
+        let peaks = SpanPeaks::new(&pin, 1.0, 0.08);
+        let (mut moved, mut checked) = (0, 0);
         for k in 180..200 {
             let s = k as f64 * ds;
             let [u0, _, z0, ..] = peaks.at(s);
@@ -246,21 +343,43 @@ mod tests {
             if z0 == f64::NEG_INFINITY || z1 == f64::NEG_INFINITY {
                 continue;
             }
-            let [u, du, z, dz, ..] = peaks.at(s + 0.25 * ds);
-            let close = |x: f64, y: f64| (x - y).abs() < 1e-12;
-            assert!(close(u, u0 + 0.25 * (u1 - u0)) && close(z, z0 + 0.25 * (z1 - z0)), "at sample {k}");
-            assert!(close(du, (u1 - u0) / ds) && close(dz, (z1 - z0) / ds), "rates at sample {k}");
             assert!((u1 - u0).abs() <= ds + 1e-12, "the peak jumped from {u0} to {u1}");
             moved += usize::from(u1 != u0);
+            for t in [0.1, 0.25, 0.5, 0.8] {
+                let [u, du, z, dz, ..] = peaks.at(s + t * ds);
+                let within = |x: f64, a: f64, b: f64| x >= a.min(b) - 1e-12 && x <= a.max(b) + 1e-12;
+                assert!(within(u, u0, u1) && within(z, z0, z1), "at sample {k} + {t}: ({u}, {z})");
+                // on the pin line, to within the sag of its chord between two samples
+                // (ds²/8 times the cap's curvature 2·0.2/0.6², and 1 % for the pin line's)
+                let off = z - pin.at(u).0;
+                assert!(
+                    off.abs() < 1.01 * ds * ds / 8.0 * 0.4 / 0.36,
+                    "at sample {k} + {t}: {off} off the line"
+                );
+                let h = 1e-6 * ds;
+                let [u_ahead, _, z_ahead, ..] = peaks.at(s + t * ds + h);
+                let [u_behind, _, z_behind, ..] = peaks.at(s + t * ds - h);
+                let close = |x: f64, y: f64| (x - y).abs() < 1e-5;
+                assert!(
+                    close(du, (u_ahead - u_behind) / (2.0 * h))
+                        && close(dz, (z_ahead - z_behind) / (2.0 * h)),
+                    "rates at sample {k} + {t}: {du}, {dz}"
+                );
+                checked += 1;
+            }
         }
-        assert!(moved > 5, "the peak moved at only {moved} samples");
-        // across every sample, into and out of the stretch with peaks, the rise does not step
+        assert!(moved > 5 && checked > 40, "the peak moved at only {moved} samples, {checked} checked");
+        // across every sample, into and out of the stretch with peaks, the rates and the rise do
+        // not step
         let mut rising = 0;
         for k in 150..250 {
             let s = k as f64 * ds;
-            let (before, after) = (peaks.at(s - 1e-9)[4], peaks.at(s + 1e-9)[4]);
-            assert!((before - after).abs() < 1e-8, "the rise steps at sample {k}: {before} to {after}");
-            rising += usize::from(before > 0.0);
+            let (before, after) = (peaks.at(s - 1e-9), peaks.at(s + 1e-9));
+            for (j, what) in [(1, "the place's rate"), (3, "the height's rate"), (4, "the rise")] {
+                let (x, y) = (before[j], after[j]);
+                assert!((x - y).abs() < 1e-6, "{what} steps at sample {k}: {x} to {y}");
+            }
+            rising += usize::from(before[4] > 0.0);
         }
         assert!(rising > 10, "a peak under only {rising} samples");
     }

@@ -10,8 +10,8 @@ use vehicle::study::{seat_statistics, SeatStatistics};
 use vehicle::{presets, Integrator};
 
 /// Shifts of the ditch within one step's travel at 1 ms: the wall's kink falls at 64 places
-/// within a step, enough for the average over them to be the average over every place (5.42, 5.18,
-/// 5.02, 4.95 and 4.92 % over 8, 16, 32, 64 and 128 places; docs/step-size-study.md).
+/// within a step, enough for the average over them to be the average over every place (5.45, 5.21,
+/// 5.07, 4.99 and 4.96 % over 8, 16, 32, 64 and 128 places; docs/step-size-study.md).
 const PLACES_IN_A_STEP: usize = 64;
 
 #[test]

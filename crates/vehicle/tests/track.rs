@@ -316,17 +316,14 @@ fn step_at(v: &VehicleParams, at: f64, shift: f64) -> terrain::Profile {
 /// the tracks' contacts (so its moment pitches the hull): the equilibrium balances that too
 /// (without it Newton's method finds no equilibrium here). Stopped and settled, the dampers and the
 /// inertia drop out, so the two agree to 0.2 % of the pitch change, 0.5 mm in height and 1 % of the
-/// holding force (they come out within 1e-5 of them). Both courses are sampled at the same places
-/// relative to the step: the belt's bend over a sharp edge reads the sampled ground, and an edge a
-/// third of a sample off moves its push by ~20 %.
+/// holding force (they come out within 1e-5, 0.2 µm and 3e-4). Both courses are sampled at the
+/// same places relative to the step: the belt's bend over a sharp edge reads the sampled ground,
+/// and an edge a third of a sample off moves its push by ~20 %.
 ///
-/// The edge stands at five places from 0.4 to 0.6 of the way from the third wheel to the second.
-/// Over a sharp edge the bend's push on a wheel steps where the wheel passes a sample of its span's
-/// peak table (the peak moves on a straight line between two samples' peaks, so the added length
-/// has a kink there), and where the hull comes to rest on such a kink no point balances exactly:
-/// Newton's method stalls and `Simulation::new` starts the vehicle free (no holding force). That
-/// happens at two of the five places for the `m113`; wherever the held equilibrium is found it must
-/// be the settled state.
+/// The edge stands at five places from 0.4 to 0.6 of the way from the third wheel to the second,
+/// and wherever the hull comes to rest Newton's method must find the held equilibrium there: the
+/// bend's push changes continuously with where the wheels stand (the span peaks move between their
+/// samples with a rate that never steps), so a point balances.
 #[test]
 fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     let v = m113_without_engine();
@@ -365,7 +362,6 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
     // both wheels that neither rolls against the step's edge, so no drive force holds it there
     let stop = settle(step_at(&v, 1e3, 0.0)).s;
     let level = at_rest(30.0, 0.0);
-    let mut held = 0;
     for towards_second in [0.4, 0.45, 0.5, 0.55, 0.6] {
         let edge = towards_second * wheel_x(1) + (1.0 - towards_second) * wheel_x(2);
         let settled = settle(step_at(&v, stop + edge, 0.0));
@@ -376,13 +372,10 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
             settled.traction
         );
         let placed = at_rest(stop + edge - settled.s, settled.s);
-        if placed.traction == 0.0 {
-            continue;
-        }
-        held += 1;
+        let at = format!("edge {towards_second} of the way to the second wheel");
+        assert!(placed.traction != 0.0, "{at}: no held equilibrium found, the vehicle starts free");
         let change = placed.pitch - level.pitch;
         assert!(change.abs() > 5e-3, "the step pitches the hull only {change} rad");
-        let at = format!("edge {towards_second} of the way to the second wheel");
         assert!(
             (settled.pitch - placed.pitch).abs() < 2e-3 * change.abs(),
             "{at}: settled at {} rad (s = {} m, traction {} N), static {} rad (level {} rad)",
@@ -405,7 +398,6 @@ fn crawling_up_a_step_the_hull_settles_to_its_static_equilibrium() {
             placed.traction
         );
     }
-    assert!(held >= 3, "the held equilibrium found at {held} of the five places");
 }
 
 /// `modes` linearises about the smooth track: the shoe joints are an excitation, not a stiffness.

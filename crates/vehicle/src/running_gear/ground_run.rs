@@ -45,11 +45,13 @@
 //! tables' ends).
 //!
 //! **Continuity.** The peak is [`terrain::SpanPeaks`]'s between the samples either side of the
-//! rear wheel (moving with it), faded out next to either wheel, and the bend is faded in over a
-//! peak barely above the chord between the ground under the two wheels (up to `full_rise`, a
-//! pad's give under a wheel's load: nearer, how the pads give decides whether the belt meets it):
-//! so the added length never steps as the vehicle moves, and the peak's movement and the fade are
-//! in the rear wheel's push.
+//! rear wheel (moving with it on cubics whose rates never step), faded out next to either wheel,
+//! and the bend is faded in over a peak barely above the chord between the ground under the two
+//! wheels (up to `full_rise`, a pad's give under a wheel's load: nearer, how the pads give decides
+//! whether the belt meets it): so neither the added length nor its rate with the wheels' places
+//! steps as the vehicle moves, and the pushes are continuous (a hull at rest over a sharp edge
+//! finds a place where they balance); the peak's movement and the fade are in the rear wheel's
+//! push.
 //!
 //! Left out: the ground under the spans to the sprocket and the idler, a span over two peaks
 //! (the higher stands for both; where the higher passes from one bump to another, the peak crosses
@@ -58,6 +60,7 @@
 
 use numerics::lanes::{Lane, LaneMask, Lanes, LANES};
 use numerics::smooth_step::smooth_step;
+use terrain::span_peaks::cubic;
 
 use super::grid_lanes::GridLanes;
 use crate::params::MAX_WHEELS;
@@ -72,10 +75,12 @@ pub(crate) struct GroundRun {
     side: [usize; MAX_WHEELS],
     left: [f64; MAX_WHEELS],
     right: [f64; MAX_WHEELS],
-    peaks: Vec<terrain::SpanPeaks>,
+    /// Per span length and side, its peaks' table ([`terrain::SpanPeaks`]): the grid of its
+    /// entries and where they start among `entries`.
+    tables: Vec<(terrain::CellGrid, usize)>,
     /// Every table's entries end to end after one without a peak, for the lanes' gather; per
     /// wheel, where its span's table starts among them.
-    entries: Vec<[f64; 6]>,
+    entries: Vec<terrain::span_peaks::PeakEntry>,
     entries_base: [f64; MAX_WHEELS],
     /// m, per wheel: its rolling radius (wheel plus shoe).
     rolling_radius: [f64; MAX_WHEELS],
@@ -233,7 +238,7 @@ impl GroundRun {
             side: [0; MAX_WHEELS],
             left: [0.0; MAX_WHEELS],
             right: [0.0; MAX_WHEELS],
-            peaks: Vec::new(),
+            tables: Vec::new(),
             entries: vec![terrain::SpanPeaks::NONE],
             entries_base: [0.0; MAX_WHEELS],
             rolling_radius: [0.0; MAX_WHEELS],
@@ -242,7 +247,7 @@ impl GroundRun {
             grids: GridLanes::at_zero(0.0),
             count: wheels.len(),
         };
-        let mut tables: Vec<(usize, f64)> = Vec::new();
+        let mut made: Vec<(usize, f64)> = Vec::new();
         for (i, &(side, radius, x)) in wheels.iter().enumerate() {
             run.side[i] = side;
             (run.left[i], run.right[i]) = if side == 0 { (1.0, 0.0) } else { (0.0, 1.0) };
@@ -252,23 +257,20 @@ impl GroundRun {
             if ahead_side != side || span <= 2.0 * margin {
                 continue;
             }
-            let k = tables.iter().position(|&(l, d)| l == side && d == span).unwrap_or_else(|| {
-                run.peaks.push(terrain::SpanPeaks::new(pin_lines[side], span, margin));
-                tables.push((side, span));
-                tables.len() - 1
+            let k = made.iter().position(|&(l, d)| l == side && d == span).unwrap_or_else(|| {
+                let base = run.entries.len();
+                let grid = terrain::SpanPeaks::append(pin_lines[side], span, margin, &mut run.entries);
+                run.tables.push((grid, base));
+                made.push((side, span));
+                made.len() - 1
             });
             run.span_behind[i] = Some(k);
-            run.grids.set(i, run.peaks[k].grid());
-        }
-        let mut bases = Vec::new();
-        for table in &run.peaks {
-            bases.push(run.entries.len());
-            run.entries.extend_from_slice(table.entries());
+            run.grids.set(i, run.tables[k].0);
         }
         // the lanes find entries as i32; a course's samples are bounded well below
         assert!(run.entries.len() <= i32::MAX as usize, "too many span peaks for the lanes");
         for (base, k) in run.entries_base.iter_mut().zip(run.span_behind) {
-            *base = k.map_or(0.0, |k| bases[k] as f64);
+            *base = k.map_or(0.0, |k| run.tables[k].1 as f64);
         }
         run
     }
@@ -292,7 +294,9 @@ impl GroundRun {
         for i in 1..self.count {
             let Some(k) = self.span_behind[i] else { continue };
             let (behind, ahead) = (&ends[i], &ends[i - 1]);
-            let [u, du, z, dz, rise, d_rise] = self.peaks[k].at(behind.s);
+            let (grid, base) = self.tables[k];
+            let entries = &self.entries[base..base + grid.last as usize];
+            let [u, du, z, dz, rise, d_rise] = terrain::SpanPeaks::peak_in(grid, entries, behind.s);
             let (zb, vb) = self.anchor(i, behind, v);
             let (za, va) = self.anchor(i - 1, ahead, v);
             let (w, dw) = smooth_step(rise * self.inv_full_rise, self.inv_full_rise);
@@ -358,14 +362,13 @@ impl GroundRun {
             let index = on_entries.select(ld(&self.entries_base) + (x - fraction), zero);
             let (index, _) = index.whole_and_fraction();
             let entries = index.map(|i| &self.entries[i as usize]);
-            // place and height with their changes, four fields of each entry, by one transpose
-            let head = |j: usize| entries[j].first_chunk::<LANES>().expect("an entry has six fields");
-            let [u0, du0, z0, dz0] = V::transpose(token, [head(0), head(1), head(2), head(3)]);
-            let field = |k: usize| V::from_array(token, entries.map(|entry| entry[k]));
-            let (r0, dr0) = (field(4), field(5));
-            let (u, du) = (u0 + between * du0, du0 * per_metre);
-            let (z, dz) = (z0 + between * dz0, dz0 * per_metre);
-            let (rise, d_rise) = (r0 + between * dr0, dr0 * per_metre);
+            // each of the place's, the height's and the rise's cubic by one transpose
+            let field = |q: usize| {
+                V::transpose(token, [&entries[0][q], &entries[1][q], &entries[2][q], &entries[3][q]])
+            };
+            let (u, du) = cubic(field(0), between, per_metre);
+            let (z, dz) = cubic(field(1), between, per_metre);
+            let (rise, d_rise) = cubic(field(2), between, per_metre);
             let (w, dw) = smooth_step(rise * inv_full_rise, inv_full_rise);
             let bend = span_bend([sa, za, va], [sb, zb, vb], [u, du, z, dz], (w, dw, d_rise), v_lanes);
             // a lane without a span, or a table entry without a peak (−∞ high), is masked off
@@ -523,8 +526,9 @@ mod tests {
     /// The loads are the gradient of the length the bends add: per wheel, −T times the change of
     /// the loop's length with the wheel's height, and with its place along the path (its joint
     /// dip, and the peak of the span behind it, moving with it), by central differences of the
-    /// added length on a rough line (each place three tenths of a sample past a table's sample,
-    /// further from the next than the differences reach).
+    /// added length on a rough line, each place a hundred-millionth of a sample past a table's
+    /// sample, so that the differences straddle it: where the peak's rate stepped at a sample, the
+    /// push would be neither side's.
     #[test]
     fn the_lift_and_the_push_are_the_gradient_of_the_added_length() {
         let ds = 0.01;
@@ -547,7 +551,7 @@ mod tests {
                 .iter()
                 .enumerate()
                 .map(|(i, &(_, r, x))| {
-                    let s = (((hull_s + x) / ds).floor() + 0.3) * ds;
+                    let s = (((hull_s + x) / ds).floor() + 1e-8) * ds;
                     let ground = pin.at(s).0 - 0.5 * shoe;
                     let z = ground + r + 0.01 * ((trial * 7 + i * 3) as f64).sin();
                     let (d, d_slope) = dip(s);

@@ -136,9 +136,8 @@ impl Model {
         let free = self.equilibrium_sagged_held(sag, false)?;
         if standing {
             // Newton's iteration from the ground's plane can stall against a kink of the contact
-            // (a wheel on the edge of lift-off, the bend's push where its peak table steps from
-            // one sample to the next); the free stance, off only by what the drive holds along
-            // the path, starts it near enough to get past one
+            // (a wheel on the edge of lift-off); the free stance, off only by what the drive holds
+            // along the path, starts it near enough to get past one
             if let Ok(held) = self.equilibrium_from(Some(&free.0), sag, true) {
                 return Ok(held);
             }
