@@ -208,6 +208,12 @@ def figures(recs, win, binary, work_dir, tag):
         # how much there is in the band the peak is searched in (r.m.s. from the Welch PSD)
         "raw_fz_rms_2_60_hz": float(np.sqrt(np.sum(psd[band]) * (freq[1] - freq[0]))),
     }
+    # how much of 10-30 Hz is the spectral peak's line (the shoes passing) and how much lies
+    # beside it
+    tens = (freq >= 10.0) & (freq <= 30.0)
+    line = tens & (np.abs(freq - out["flat_welch"]) <= 0.6)
+    info["flat_10"]["raw_fz_rms_10_30_hz"] = float(np.sqrt(np.sum(psd[tens]) * (freq[1] - freq[0])))
+    info["flat_10"]["raw_fz_rms_peak_line"] = float(np.sqrt(np.sum(psd[line]) * (freq[1] - freq[0])))
 
     # halfround_08
     rec = recs["halfround_08"]
@@ -386,6 +392,12 @@ def main():
         f"Chrono {fmt(ch_info['flat_10']['raw_fz_rms_2_60_hz'])}, "
         f"trackride {fmt(tr_info['flat_10']['raw_fz_rms_2_60_hz'])} m/s² "
         "(a spectral peak means little where the band holds almost nothing).",
+        "",
+        "flat_10 raw fz r.m.s. in 10-30 Hz (Welch PSD), and of it within ±0.6 Hz of the spectral peak "
+        "(the shoes passing): Chrono "
+        f"{fmt(ch_info['flat_10']['raw_fz_rms_10_30_hz'])} and {fmt(ch_info['flat_10']['raw_fz_rms_peak_line'])}, "
+        f"trackride {fmt(tr_info['flat_10']['raw_fz_rms_10_30_hz'])} and "
+        f"{fmt(tr_info['flat_10']['raw_fz_rms_peak_line'])} m/s².",
         "",
         "Largest pitch change over the bump: Chrono "
         f"{ch_info['halfround_08']['peak_pitch_change_deg_signed']:+.3g} deg at d "
