@@ -30,10 +30,7 @@ impl RunningStats {
     #[inline]
     pub fn push(&mut self, x: f64) {
         self.count += 1;
-        self.sum += x;
-        self.sum_squares += x * x;
-        self.min = self.min.min(x);
-        self.max = self.max.max(x);
+        take(x, &mut self.sum, &mut self.sum_squares, &mut self.min, &mut self.max);
     }
 
     pub fn mean(&self) -> f64 {
@@ -68,6 +65,16 @@ impl RunningStats {
     }
 }
 
+/// One value `x` into a channel's sums, least and largest value: the law [`RunningStats::push`]
+/// and [`ColumnStats::push_row`] share.
+#[inline(always)]
+fn take(x: f64, sum: &mut f64, sum_squares: &mut f64, min: &mut f64, max: &mut f64) {
+    *sum += x;
+    *sum_squares += x * x;
+    *min = min.min(x);
+    *max = max.max(x);
+}
+
 /// [`RunningStats`] of every column of a row, each kept in an array of its own: a row's values
 /// then go into their sums column after column, lane-wise, each column's sums in the order
 /// [`RunningStats::push`] takes (the same bits).
@@ -100,11 +107,7 @@ impl ColumnStats {
         let (row, sum, sum_squares) = (&row[..n], &mut self.sum[..n], &mut self.sum_squares[..n]);
         let (min, max) = (&mut self.min[..n], &mut self.max[..n]);
         for j in 0..n {
-            let x = row[j];
-            sum[j] += x;
-            sum_squares[j] += x * x;
-            min[j] = min[j].min(x);
-            max[j] = max[j].max(x);
+            take(row[j], &mut sum[j], &mut sum_squares[j], &mut min[j], &mut max[j]);
         }
     }
 
