@@ -23,10 +23,11 @@
 //! monotone cubic (Hermite, with the samples' slopes the harmonic mean of the differences either
 //! side, 0 where they differ in sign: Fritsch and Butland, SIAM J. Sci. Stat. Comput. 5, 1984), so
 //! that its place and height change with the span's place with a rate that never steps: the bend
-//! over it, and the push the bend gives the rear wheel with it, are then continuous. On a
-//! neighbouring pair of the pin line's samples (a peak passing along a crest, or held at a corner
-//! and stepping to the next sample) both slopes are 0 for the place and the height alike, so the
-//! peak moves on the straight line between the two. The faded rise moves on such a cubic too (the
+//! over it, and the push the bend gives the rear wheel with it, are then continuous. A peak held
+//! at a corner and stepping to the neighbouring sample of the pin line has both slopes 0, for the
+//! place and the height alike, so it moves on the straight line between the two; one passing
+//! along a crest from sample to sample follows a cubic through the line's points, within the
+//! chord's sag of the line. The faded rise moves on such a cubic too (the
 //! bend is faded in by it, so its rate is in the push). The look-up gives the rates. Next to an
 //! empty entry the other's peak stands still while its rise goes to 0 at the empty one, and the
 //! line's first and last samples are empty (off the line there is nothing), so the rise never
