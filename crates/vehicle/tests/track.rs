@@ -187,8 +187,10 @@ fn energy_errors(
 /// twice the error at half the step less the error at the step, at the same instants), what is
 /// left must fall faster than the step, halving after halving from 0.1 ms to 12.5 µs, until it
 /// is below 2e-5 of the kinetic energy, and be below that at the finest pair (an energy missing
-/// from the forces leaves a remainder that does not fall). Here it falls about three times a
-/// halving: 3.7, 1.3 and 0.41 J. (The instantaneous check, dE/dt along the equations themselves,
+/// from the forces leaves a remainder that does not fall). Here it is 0.45, 0.33 and 0.13 J,
+/// below that bound (1.8 J) from the coarsest pair on; with the span peaks moving on straight
+/// lines between their samples, kinks the steps straddled, it was 3.7, 1.3 and 0.41 J. (The
+/// instantaneous check, dE/dt along the equations themselves,
 /// is `simulation::energy`'s test.) A step in the energy is such a remainder: a span's peak
 /// appearing at full height as its rear wheel comes onto the course's first sample would leave
 /// 7.6 J here (24, 11, 9.3 and 8.3 J from 0.2 ms to 12.5 µs), which is why the peak tables have

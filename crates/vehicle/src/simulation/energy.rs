@@ -104,9 +104,9 @@ mod tests {
     /// every millisecond of each preset coasting over half-rounds under its left track, which load
     /// the wheels along the path at a lateral lever and pitch and roll the hull (belt, shoes, the
     /// hull wheels' pads, and the `m113`'s free top runs in play): |dE/dt| averages below 1e-7 of
-    /// the largest rate at which the hull's and wheels' kinetic energy changes there (0.02 W
-    /// against 0.7 to 1 MW), and stays below 1e-5 of it at the worst instant, where a difference
-    /// straddles a kink of an envelope or a shoe joint's dip (5 W). A force no energy accounts
+    /// the largest rate at which the hull's and wheels' kinetic energy changes there (0.015 W
+    /// against 0.6 to 1.4 MW), and stays below 1e-5 of it at the worst instant, where a difference
+    /// straddles a kink of an envelope or a shoe joint's dip (1.3 W). A force no energy accounts
     /// for, or an energy no force follows, gives dE/dt of the order of the power it carries: a
     /// yaw moment of the slope loads, which no energy accounts for when the track lines turn with
     /// the heading, averaged 176 W here (2.6 kW at worst) on the `mbt`, and the top runs'
