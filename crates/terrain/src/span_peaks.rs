@@ -85,8 +85,6 @@ const NOT_ABOVE: f64 = 1e-9;
 pub struct SpanPeaks {
     s0: f64,
     inv_ds: f64,
-    /// m, the span's length.
-    span: f64,
     /// Per sample, for the rear end between it and the next sample ([`PeakEntry`]): the peak's
     /// place along the line, its height (−∞ where none) and how far it stands above the chord,
     /// faded next to the ends (0 where none).
@@ -94,7 +92,7 @@ pub struct SpanPeaks {
 }
 
 impl SpanPeaks {
-    /// An [`Self::interval`] entry without a peak (its height −∞).
+    /// An entry without a peak (its height −∞).
     pub const NONE: PeakEntry = [[0.0; 4], [f64::NEG_INFINITY, 0.0, 0.0, 0.0], [0.0; 4]];
 
     /// The peaks of `line` (a pin line, on its own samples) under spans `span` long (m, positive)
@@ -102,7 +100,7 @@ impl SpanPeaks {
     pub fn new(line: &RollingEnvelope, span: f64, margin: f64) -> Self {
         let mut intervals = Vec::new();
         let CellGrid { s0, inv_ds, .. } = Self::append(line, span, margin, &mut intervals);
-        SpanPeaks { s0, inv_ds, span, intervals }
+        SpanPeaks { s0, inv_ds, intervals }
     }
 
     /// [`Self::new`]'s entries, appended to `out` (for tables kept end to end), and the grid they
@@ -212,11 +210,6 @@ impl SpanPeaks {
         CellGrid { s0, inv_ds: 1.0 / ds, last: (out.len() - start) as f64 }
     }
 
-    /// m, the span's length the peaks were found for.
-    pub fn span(&self) -> f64 {
-        self.span
-    }
-
     /// The peak under the span whose rear end stands at `s`, between the peaks of the samples
     /// either side: its place along the line, its height (m; −∞ where none) and how far it stands
     /// above the chord (m), each followed by its rate with `s` (1). Next to a sample without a
@@ -227,8 +220,8 @@ impl SpanPeaks {
         Self::peak_in(self.grid(), &self.intervals, s)
     }
 
-    /// [`Self::at`] on a table's entries `entries` (its [`Self::entries`], or what
-    /// [`Self::append`] appended) on their grid `grid`.
+    /// [`Self::at`] on a table's entries `entries` (what [`Self::append`] appended) on their grid
+    /// `grid`.
     #[inline(always)]
     pub fn peak_in(grid: CellGrid, entries: &[PeakEntry], s: f64) -> [f64; 6] {
         let ([place, height, rise], t) = Self::entry_in(grid, entries, s);
@@ -239,15 +232,9 @@ impl SpanPeaks {
         [u, du, z, dz, r, dr]
     }
 
-    /// What [`Self::at`] interpolates, for callers that do it on lanes: the entry of the samples
-    /// either side of `s` ([`PeakEntry`]; an entry without a peak off the line's samples) and how
-    /// far `s` is between them (1, from 0 at the one before).
-    #[inline(always)]
-    pub fn interval(&self, s: f64) -> (&PeakEntry, f64) {
-        Self::entry_in(self.grid(), &self.intervals, s)
-    }
-
-    /// [`Self::interval`] on a table's entries `entries` on their grid `grid`.
+    /// The entry of the samples either side of `s` among `entries` on their grid `grid` (an
+    /// entry without a peak off the line's samples), and how far `s` is between them (1, from 0
+    /// at the one before).
     #[inline(always)]
     fn entry_in(grid: CellGrid, entries: &[PeakEntry], s: f64) -> (&PeakEntry, f64) {
         let x = grid.cell_coordinate(s);
@@ -260,15 +247,10 @@ impl SpanPeaks {
     }
 
     /// Where a span's rear end falls among the entries: entry `⌊u⌋` at cell coordinate `u`, for
-    /// `0 ≤ u < last` (elsewhere [`Self::NONE`]), as [`Self::interval`] finds it.
+    /// `0 ≤ u < last` (elsewhere [`Self::NONE`]), as [`Self::peak_in`] finds it.
     #[inline]
     pub fn grid(&self) -> CellGrid {
         CellGrid { s0: self.s0, inv_ds: self.inv_ds, last: self.intervals.len() as f64 }
-    }
-
-    /// The entries of [`Self::grid`], as [`Self::interval`] gives them.
-    pub fn entries(&self) -> &[PeakEntry] {
-        &self.intervals
     }
 }
 

@@ -700,8 +700,6 @@ mod tests {
         assert!((l2 - l).abs() < 1e-12 && (w2 - w).abs() < 1e-12 && (h2 - h).abs() < 1e-12);
     }
 
-    /// A hull thrown off to s = 1e300 (a vehicle of 1e-300 kg drove there) once overflowed the
-    /// sample count; the strip stays bounded and starts where the drive did.
     /// Each track's hull wheels are drawn where it has them: the `m113`'s right track rests at
     /// 136 kN against the left's 183 kN, so its idler stands the spring's give between the two
     /// (47 kN over Chrono's 1e6 N/m, 0.047 m) further back along the tensioner's axis (hull −x);
@@ -721,6 +719,8 @@ mod tests {
         assert_eq!(g.right_front_wheel, g.front_wheel);
     }
 
+    /// A hull thrown off to s = 1e300 (a vehicle of 1e-300 kg drove there) once overflowed the
+    /// sample count; the strip stays bounded and starts where the drive did.
     #[test]
     fn a_strip_over_an_absurd_span_stays_bounded() {
         let profile = terrain::Profile::flat(2.9, 100.0);

@@ -351,8 +351,8 @@ impl GroundRun {
             let ahead = |a: &[f64; MAX_WHEELS + LANES]| V::load(token, a, at);
             let (sb, zb, vb) = (on(&out.s), on(&out.anchor), on(&out.anchor_vz));
             let (sa, za, va) = (ahead(&out.s), ahead(&out.anchor), ahead(&out.anchor_vz));
-            // each span's entry found on the lanes as `SpanPeaks::interval` finds it, gathered
-            // wheel by wheel and interpolated on the lanes as `SpanPeaks::at` does; a lane without
+            // each span's entry found on the lanes as `SpanPeaks::peak_in` finds it, gathered
+            // wheel by wheel and interpolated on the lanes as it does; a lane without
             // a span (a padding lane too) gets none, −∞ high
             let per_metre = ld(self.grids.per_metre());
             let (x, on_entries) = self.grids.locate(token, at, ld(wheels.s));

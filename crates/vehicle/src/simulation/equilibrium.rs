@@ -133,16 +133,7 @@ impl Model {
                 return Ok(held);
             }
         }
-        let free = self.equilibrium_sagged_held(sag, false)?;
-        if standing {
-            // Newton's iteration from the ground's plane can stall against a kink of the contact
-            // (a wheel on the edge of lift-off); the free stance, off only by what the drive holds
-            // along the path, starts it near enough to get past one
-            if let Ok(held) = self.equilibrium_from(Some(&free.0), sag, true) {
-                return Ok(held);
-            }
-        }
-        Ok(free)
+        self.equilibrium_sagged_held(sag, false)
     }
 
     /// [`Self::equilibrium_sagged`], with the drive holding the balance along the path (`held`)
