@@ -181,10 +181,26 @@ impl Session {
         sinks: &mut [&mut dyn SampleSink],
         progress: &mut dyn FnMut(u64),
     ) -> Result<Value> {
+        let recorder = self.run_recorded(sinks, progress)?;
+        self.summary(&recorder)
+    }
+
+    /// [`Self::run`] with the recorder of summary.json fed too; returns the recorder, for
+    /// [`Self::summary`] (a caller may do other work with the sinks first).
+    pub fn run_recorded(
+        &mut self,
+        sinks: &mut [&mut dyn SampleSink],
+        progress: &mut dyn FnMut(u64),
+    ) -> Result<SummaryRecorder> {
         let mut recorder =
             SummaryRecorder::new(self.columns.clone(), self.timing.output_rate, self.timing.rows);
         self.step_to_end(Some(&mut recorder), sinks, progress)?;
-        summary_json(&self.loaded, self.ride.as_ref(), self.timing, &self.row, &recorder)
+        Ok(recorder)
+    }
+
+    /// summary.json of the run so far, from what `recorder` took of its rows.
+    pub fn summary(&self, recorder: &SummaryRecorder) -> Result<Value> {
+        summary_json(&self.loaded, self.ride.as_ref(), self.timing, &self.row, recorder)
     }
 }
 

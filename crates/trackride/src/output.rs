@@ -87,6 +87,26 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     file.commit()
 }
 
+/// Files made whole in memory and written later, together ([`Drawn::write`]): what a run draws
+/// while its summary is still being evaluated, and writes only once that has succeeded.
+#[derive(Debug, Default)]
+pub struct Drawn(Vec<(PathBuf, String)>);
+
+impl Drawn {
+    /// `contents`, to go to `path`.
+    pub fn add(&mut self, path: PathBuf, contents: String) {
+        self.0.push((path, contents));
+    }
+
+    /// Writes every file atomically, in the order added.
+    pub fn write(self) -> Result<()> {
+        for (path, contents) in self.0 {
+            write_atomic(&path, contents.as_bytes())?;
+        }
+        Ok(())
+    }
+}
+
 /// Writes `value` as pretty JSON to `path` atomically, or to stdout when `path` is `-`.
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     if path.as_os_str() == "-" {

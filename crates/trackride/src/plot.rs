@@ -56,6 +56,39 @@ where
     envelope.finish()
 }
 
+/// [`thin`] of the points `(x[i], y[i])` of two columns (as long as the shorter), the same points,
+/// found run by run: a run's first minimum and first maximum in a tight loop over its slice.
+pub fn thin_columns(x: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
+    let n = x.len().min(y.len());
+    let (x, y) = (&x[..n], &y[..n]);
+    if n <= max_points {
+        return x.iter().copied().zip(y.iter().copied()).collect();
+    }
+    let buckets = (max_points / 2).max(1);
+    let mut points = Vec::with_capacity(2 * buckets);
+    for b in 0..buckets {
+        let run = b * n / buckets..(b + 1) * n / buckets;
+        let Some(first) = y[run.clone()].iter().position(|v| !v.is_nan()) else { continue };
+        let first = run.start + first;
+        let (mut lo, mut hi) = (first, first);
+        for (i, &v) in y.iter().enumerate().take(run.end).skip(first + 1) {
+            // NaN compares false both ways; strict comparisons keep the first of equal extremes
+            if v < y[lo] {
+                lo = i;
+            }
+            if v > y[hi] {
+                hi = i;
+            }
+        }
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        points.push((x[a], y[a]));
+        if b != a {
+            points.push((x[b], y[b]));
+        }
+    }
+    points
+}
+
 /// [`thin`] for a signal that arrives one point at a time (a simulation's rows). When the signal
 /// is as long as announced to [`Envelope::new`], memory stays within `max_points` and
 /// [`Envelope::push`] does not allocate; points past the announced length go on in runs of the
@@ -356,6 +389,41 @@ mod tests {
             }
         }
         assert_eq!(envelope.finish(), expected);
+    }
+
+    /// The columns' thinning keeps exactly the streamed envelope's points, whatever the length
+    /// against the budget, with NaN (a run of nothing but NaN too), ties, infinities and signed
+    /// zeros among the values.
+    #[test]
+    fn thinning_two_columns_keeps_the_points_the_envelope_keeps() {
+        let specials = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, 1.0, 1.0];
+        for (n, budget) in
+            [(0, 10), (1, 1), (5, 5), (6, 5), (7, 1), (100, 2), (1000, 3), (12_345, 1000), (30_001, 1500)]
+        {
+            for pattern in 0..4u64 {
+                let y: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let hash = (i as u64 ^ pattern).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 59;
+                        match (pattern, hash as usize) {
+                            (0, _) => (i as f64 * 0.37).sin(),
+                            (1, k) if k < specials.len() => specials[k],
+                            (2, _) if i < n / 3 => f64::NAN,
+                            (3, _) => (i % 4) as f64,
+                            _ => hash as f64 - 16.0,
+                        }
+                    })
+                    .collect();
+                let x: Vec<f64> = (0..n).map(|i| i as f64 * 2e-3).collect();
+                let mut envelope = Envelope::new(n, budget);
+                for (&a, &b) in x.iter().zip(&y) {
+                    envelope.push(a, b);
+                }
+                let (streamed, batch) = (envelope.finish(), thin_columns(&x, &y, budget));
+                let bits =
+                    |p: &[(f64, f64)]| p.iter().map(|&(a, b)| (a.to_bits(), b.to_bits())).collect::<Vec<_>>();
+                assert_eq!(bits(&batch), bits(&streamed), "{n} points into {budget}, pattern {pattern}");
+            }
+        }
     }
 
     #[test]

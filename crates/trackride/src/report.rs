@@ -22,7 +22,7 @@ use human_load::weighting::{weighted_psd, TRANSLATIONAL_BAND_HZ};
 use human_load::Weighting;
 use serde_json::Value;
 
-use crate::plot::{render_svg, thin, Chart, Series};
+use crate::plot::{render_svg, thin_columns, Chart, Series};
 use crate::table::Table;
 
 /// Points per plotted series: fewer than [`crate::plot::LINE_POINTS`] because the page inlines
@@ -67,9 +67,36 @@ pub fn write_run_report(out_dir: &Path) -> Result<()> {
     crate::output::write_atomic(&out_dir.join("report.html"), html.as_bytes())
 }
 
-/// Writes `out_dir/report.html` of a run from its timeseries and summary in memory.
-pub fn write_run_report_of(out_dir: &Path, table: &Table, summary: &Value) -> Result<()> {
-    let html = report_html(table, summary)?;
+/// Whether the page reads the timeseries column `name`: its plots' (`t`, `s`, the terrain under
+/// the tracks, the hull's heave, roll and pitch, the seat's specific force, the road wheels'
+/// travel) and the seat's angular velocity the comfort evaluation takes when the summary has none.
+/// A run keeping its rows in memory for the page keeps only these.
+pub fn reads_column(name: &str) -> bool {
+    const READ: [&str; 11] = [
+        "t",
+        "s",
+        "hull_z",
+        "roll",
+        "pitch",
+        "driver_ax",
+        "driver_ay",
+        "driver_az",
+        "driver_wx",
+        "driver_wy",
+        "driver_wz",
+    ];
+    READ.contains(&name) || name.starts_with("terrain") || is_travel(name)
+}
+
+/// A road wheel's travel column (`wL1_travel`).
+fn is_travel(name: &str) -> bool {
+    name.starts_with('w') && name.ends_with("_travel")
+}
+
+/// Writes `out_dir/report.html` of a run from its timeseries `table` and `summary` in memory,
+/// with the page's figures drawn already ([`figures_html`] of `table`).
+pub fn write_run_report_with(out_dir: &Path, table: &Table, summary: &Value, figures: &str) -> Result<()> {
+    let html = page_html(table, summary, figures)?;
     crate::output::write_atomic(&out_dir.join("report.html"), html.as_bytes())
 }
 
@@ -89,6 +116,28 @@ pub fn run_report_html(out_dir: &Path) -> Result<String> {
 
 /// The page of a run with the timeseries `table` and `summary`.
 fn report_html(table: &Table, summary: &Value) -> Result<String> {
+    page_html(table, summary, &figures_html(table)?)
+}
+
+/// The page's plots of the timeseries `table`, each a figure with its caption: all of the page
+/// that does not need the summary.
+pub fn figures_html(table: &Table) -> Result<String> {
+    let mut figures = String::new();
+    for (caption, charts, panel_height) in charts(table)? {
+        let svg = render_svg(&charts, 1100, panel_height)?;
+        let _ = writeln!(
+            figures,
+            "<figure>{}<figcaption>{}</figcaption></figure>",
+            inline_svg(&svg),
+            escape(&caption)
+        );
+    }
+    Ok(figures)
+}
+
+/// The page of a run with the timeseries `table`, `summary` and the figures of `table`
+/// ([`figures_html`]).
+fn page_html(table: &Table, summary: &Value, figures: &str) -> Result<String> {
     let comfort = match summary.get("comfort").filter(|c| c.is_object()) {
         Some(c) => c.clone(),
         None => evaluate_from_table(table)?.unwrap_or(Value::Null),
@@ -112,15 +161,7 @@ fn report_html(table: &Table, summary: &Value) -> Result<String> {
     page.push_str(&seat_table(summary));
 
     page.push_str("<h2>Plots</h2>\n");
-    for (caption, charts, panel_height) in charts(table)? {
-        let svg = render_svg(&charts, 1100, panel_height)?;
-        let _ = writeln!(
-            page,
-            "<figure>{}<figcaption>{}</figcaption></figure>",
-            inline_svg(&svg),
-            escape(&caption)
-        );
-    }
+    page.push_str(figures);
 
     page.push_str("<h2>Scenario</h2>\n");
     page.push_str(&json_html(&summary["scenario"]));
@@ -387,7 +428,7 @@ fn format_value(v: f64) -> String {
 
 /// `y` against `x` thinned to [`PLOT_POINTS`], peaks kept.
 fn thinned(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
-    thin(x.iter().copied().zip(y.iter().copied()), PLOT_POINTS)
+    thin_columns(x, y, PLOT_POINTS)
 }
 
 /// Figures of the page: (caption, panels, panel height).
@@ -479,7 +520,7 @@ fn charts(table: &Table) -> Result<Vec<(String, Vec<Chart>, u32)>> {
     let travel: Vec<Series> = table
         .headers
         .iter()
-        .filter(|h| h.starts_with('w') && h.ends_with("_travel"))
+        .filter(|h| is_travel(h))
         .enumerate()
         .map(|(i, h)| {
             let label = h.trim_start_matches('w').trim_end_matches("_travel");

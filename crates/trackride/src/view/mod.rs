@@ -19,6 +19,7 @@ use serde_json::{json, Value};
 use vehicle::VehicleParams;
 
 use crate::error::usage;
+use crate::output::Drawn;
 use crate::table::Table;
 
 /// The three.js build embedded in every page (version and source in assets/three/README.md).
@@ -652,6 +653,17 @@ pub fn write_run_view(
     frames: &Frames,
     cued: Option<&crate::commands::cue::CueSummary>,
 ) -> Result<()> {
+    draw_run_view(dir, loaded, built, frames, cued)?.write()
+}
+
+/// [`write_run_view`]'s files, drawn but not yet written.
+pub fn draw_run_view(
+    dir: &Path,
+    loaded: &scenario::Loaded,
+    built: Option<(&vehicle::VehicleParams, &terrain::Profile)>,
+    frames: &Frames,
+    cued: Option<&crate::commands::cue::CueSummary>,
+) -> Result<Drawn> {
     use scenario::{course, model};
     let rebuilt;
     let (params, profile) = match built {
@@ -665,7 +677,8 @@ pub fn write_run_view(
         }
     };
     let meta = Meta::of_run(loaded, params, profile, frames.s_range());
-    let meta_value = write_meta(dir, &meta)?;
+    let mut drawn = Drawn::default();
+    let meta_value = draw_meta(&mut drawn, dir, &meta)?;
     let platform = match cued {
         Some(c) => {
             let mut p = PlatformFrames::of_hexapod(&c.platform, &c.hexapod, frames.stride());
@@ -676,15 +689,25 @@ pub fn write_run_view(
         }
         None => None,
     };
-    write_html(dir, &meta_value, frames, platform.as_ref())
+    drawn.add(dir.join(VIEW_HTML), html(&meta_value, frames, platform.as_ref())?);
+    Ok(drawn)
 }
 
 /// Writes `dir/view-meta.json`; returns its text parsed, as `trackride view` will read it.
 pub fn write_meta(dir: &Path, meta: &Meta) -> Result<Value> {
+    let mut drawn = Drawn::default();
+    let value = draw_meta(&mut drawn, dir, meta)?;
+    drawn.write()?;
+    Ok(value)
+}
+
+/// [`write_meta`]'s file, added to `drawn`.
+fn draw_meta(drawn: &mut Drawn, dir: &Path, meta: &Meta) -> Result<Value> {
     let mut text = serde_json::to_string_pretty(meta)?;
     text.push('\n');
-    crate::output::write_atomic(&dir.join(VIEW_META), text.as_bytes())?;
-    Ok(serde_json::from_str(&text)?)
+    let value = serde_json::from_str(&text)?;
+    drawn.add(dir.join(VIEW_META), text);
+    Ok(value)
 }
 
 #[cfg(test)]

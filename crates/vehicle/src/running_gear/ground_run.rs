@@ -58,6 +58,8 @@
 //! the air between them within a sample's travel), and the string's wrap round the peak's curve
 //! (it is bent at a point).
 
+use std::sync::Arc;
+
 use numerics::lanes::{Lane, LaneMask, Lanes, LANES};
 use numerics::smooth_step::smooth_step;
 use terrain::span_peaks::cubic;
@@ -79,8 +81,9 @@ pub(crate) struct GroundRun {
     /// entries and where they start among `entries`.
     tables: Vec<(terrain::CellGrid, usize)>,
     /// Every table's entries end to end after one without a peak, for the lanes' gather; per
-    /// wheel, where its span's table starts among them.
-    entries: Vec<terrain::span_peaks::PeakEntry>,
+    /// wheel, where its span's table starts among them. Shared: a model's copies (the static
+    /// equilibrium's without the shoes' joints) read the same tables.
+    entries: Arc<Vec<terrain::span_peaks::PeakEntry>>,
     entries_base: [f64; MAX_WHEELS],
     /// m, per wheel: its rolling radius (wheel plus shoe).
     rolling_radius: [f64; MAX_WHEELS],
@@ -239,7 +242,7 @@ impl GroundRun {
             left: [0.0; MAX_WHEELS],
             right: [0.0; MAX_WHEELS],
             tables: Vec::new(),
-            entries: vec![terrain::SpanPeaks::NONE],
+            entries: Arc::default(),
             entries_base: [0.0; MAX_WHEELS],
             rolling_radius: [0.0; MAX_WHEELS],
             half_shoe: 0.5 * shoe_thickness,
@@ -247,7 +250,9 @@ impl GroundRun {
             grids: GridLanes::at_zero(0.0),
             count: wheels.len(),
         };
-        let mut made: Vec<(usize, f64)> = Vec::new();
+        // each wheel's span behind the one ahead of it on its side, as an index into the distinct
+        // spans (side, length), whose tables are built end to end into one array reserved at once
+        let mut spans: Vec<(usize, f64)> = Vec::new();
         for (i, &(side, radius, x)) in wheels.iter().enumerate() {
             run.side[i] = side;
             (run.left[i], run.right[i]) = if side == 0 { (1.0, 0.0) } else { (0.0, 1.0) };
@@ -257,20 +262,29 @@ impl GroundRun {
             if ahead_side != side || span <= 2.0 * margin {
                 continue;
             }
-            let k = made.iter().position(|&(l, d)| l == side && d == span).unwrap_or_else(|| {
-                let base = run.entries.len();
-                let grid = terrain::SpanPeaks::append(pin_lines[side], span, margin, &mut run.entries);
-                run.tables.push((grid, base));
-                made.push((side, span));
-                made.len() - 1
+            let k = spans.iter().position(|&made| made == (side, span)).unwrap_or_else(|| {
+                spans.push((side, span));
+                spans.len() - 1
             });
             run.span_behind[i] = Some(k);
-            run.grids.set(i, run.tables[k].0);
+        }
+        let mut entries = Vec::with_capacity(
+            1 + spans.iter().map(|&(side, _)| pin_lines[side].grid().last as usize).sum::<usize>(),
+        );
+        entries.push(terrain::SpanPeaks::NONE);
+        for &(side, span) in &spans {
+            let base = entries.len();
+            let grid = terrain::SpanPeaks::append(pin_lines[side], span, margin, &mut entries);
+            run.tables.push((grid, base));
         }
         // the lanes find entries as i32; a course's samples are bounded well below
-        assert!(run.entries.len() <= i32::MAX as usize, "too many span peaks for the lanes");
-        for (base, k) in run.entries_base.iter_mut().zip(run.span_behind) {
-            *base = k.map_or(0.0, |k| run.tables[k].1 as f64);
+        assert!(entries.len() <= i32::MAX as usize, "too many span peaks for the lanes");
+        run.entries = Arc::new(entries);
+        for (i, k) in run.span_behind.into_iter().enumerate() {
+            if let Some(k) = k {
+                run.grids.set(i, run.tables[k].0);
+                run.entries_base[i] = run.tables[k].1 as f64;
+            }
         }
         run
     }

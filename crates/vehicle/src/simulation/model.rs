@@ -5,6 +5,8 @@
 //! the geometry look-ups the other parts share: the ground under a road wheel and the exact arm
 //! angles of a state.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, Vector3};
 
 use super::lanes::LaneBackend;
@@ -52,7 +54,8 @@ pub(crate) struct Model {
     /// The speed and steering controllers, and what they follow.
     pub(super) drivetrain: Drivetrain,
     /// Rolling envelopes per (track line, rolling radius): the road wheels', idlers' and sprockets'.
-    pub(super) envelopes: Vec<terrain::RollingEnvelope>,
+    /// Shared: a model's copies (the static equilibrium's without the shoes' joints) read the same.
+    pub(super) envelopes: Arc<Vec<terrain::RollingEnvelope>>,
     /// The tracks as belts, left and right, on the road wheels' lanes.
     pub(super) belts: BeltLanes,
     /// The ground run's spans between road wheels over the ground (none when switched off or when
@@ -508,7 +511,7 @@ impl Model {
             pulses,
             engine,
             drivetrain: Drivetrain::new(manoeuvre),
-            envelopes,
+            envelopes: Arc::new(envelopes),
             belts: BeltLanes::new(belts),
             ground_run,
             has_top_runs: top_runs.iter().any(Option::is_some),

@@ -131,12 +131,25 @@ pub fn simulate(
     out: &Path,
     format: Format,
     quiet: bool,
+    view: View<'_>,
+) -> Result<Value> {
+    simulate_keeping(session, out, format, quiet, view, KEPT_VALUES)
+}
+
+/// [`simulate`], keeping the rows in memory for the plots and the report when they hold at most
+/// `kept_values` values.
+fn simulate_keeping(
+    session: &mut Session,
+    out: &Path,
+    format: Format,
+    quiet: bool,
     mut view: View<'_>,
+    kept_values: u64,
 ) -> Result<Value> {
     let timing = session.timing();
     let mut writer = Timeseries::create(out, format, session.columns())?;
-    let mut plots = PlotRecorder::new(session.columns(), timing.rows);
-    let mut kept = KeptRows::new(session.columns(), timing.rows);
+    let mut kept = KeptRows::new(session.columns(), timing.rows, kept_values);
+    let mut plots = PlotRecorder::new(session.columns(), timing.rows, kept.0.is_some());
 
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
@@ -149,13 +162,13 @@ pub fn simulate(
         }
         None => {}
     };
-    let summary = {
+    let recorded = {
         let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut writer, &mut plots, &mut kept];
         match &mut view {
             View::Record(frames) | View::Draw(frames) => sinks.push(&mut **frames),
             View::Skip => {}
         }
-        session.run_with_summary(&mut sinks, &mut progress)?
+        session.run_recorded(&mut sinks, &mut progress)?
     };
     let drawn = match view {
         View::Draw(frames) => Some(&*frames),
@@ -166,31 +179,58 @@ pub fn simulate(
         b.finish_and_clear();
     }
 
-    // The plots and the report are drawn on the other core while this one waits for the
-    // timeseries writer; a report of a run too long to keep in memory reads the file back, so it
-    // waits for the file.
+    // The plots, the view and the report's figures are drawn on the other core while this one
+    // evaluates the summary, and written once it has succeeded (the report's page around its
+    // figures shows the summary). A report of a run too long to keep in memory reads the file
+    // back, so it waits for the file.
     let table = kept.into_table(session.columns())?;
-    std::thread::scope(|scope| -> Result<()> {
-        let plotting = scope.spawn(|| plots.write_plots(out).context("writing plots"));
-        let viewing = drawn
-            .map(|frames| scope.spawn(move || crate::view::write_run_view(out, loaded, built, frames, None)));
-        let reporting = table.map(|table| {
-            let summary = &summary;
-            scope.spawn(move || crate::report::write_run_report_of(out, &table, summary))
+    std::thread::scope(|scope| -> Result<Value> {
+        let plotting = drawn_then_written(scope, || plots.draw(out, table.as_ref()).context("writing plots"));
+        let viewing = drawn.map(|frames| {
+            drawn_then_written(scope, move || crate::view::draw_run_view(out, loaded, built, frames, None))
+        });
+        let figures = table.as_ref().map(|table| scope.spawn(move || crate::report::figures_html(table)));
+        let summary = session.summary(&recorded)?;
+        let (go_plots, plotting) = plotting;
+        go_plots.send(()).ok();
+        let viewing = viewing.map(|(go_view, viewing)| {
+            go_view.send(()).ok();
+            viewing
         });
         crate::output::write_json(&out.join("summary.json"), &summary)?;
         writer.commit()?;
-        match reporting {
-            Some(job) => joined(job),
-            None => crate::report::write_run_report(out),
+        match (&table, figures) {
+            (Some(table), Some(job)) => joined(job)
+                .and_then(|figures| crate::report::write_run_report_with(out, table, &summary, &figures)),
+            _ => crate::report::write_run_report(out),
         }
         .context("writing report.html")?;
         if let Some(job) = viewing {
             joined(job)?;
         }
-        joined(plotting)
-    })?;
-    Ok(summary)
+        joined(plotting)?;
+        Ok(summary)
+    })
+}
+
+/// Runs `draw` on a thread of `scope` and writes what it drew once the returned sender says so;
+/// dropping the sender unsent (an error on this thread first) leaves nothing written.
+fn drawn_then_written<'scope, 'env, F>(
+    scope: &'scope std::thread::Scope<'scope, 'env>,
+    draw: F,
+) -> (std::sync::mpsc::Sender<()>, std::thread::ScopedJoinHandle<'scope, Result<()>>)
+where
+    F: FnOnce() -> Result<crate::output::Drawn> + Send + 'scope,
+{
+    let (go, gate) = std::sync::mpsc::channel();
+    let job = scope.spawn(move || {
+        let drawn = draw()?;
+        match gate.recv() {
+            Ok(()) => drawn.write(),
+            Err(_) => Ok(()),
+        }
+    });
+    (go, job)
 }
 
 /// The result of a scoped job; its panic goes on as this thread's.
@@ -198,32 +238,45 @@ fn joined<T>(job: std::thread::ScopedJoinHandle<'_, T>) -> T {
     job.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
 }
 
-/// Values of a run kept in memory for its report, so the page is drawn without reading the
-/// timeseries back; a run longer than this reads it back instead (8 bytes a value: 128 MB).
+/// Values of a run kept in memory for its plots and report, so they are drawn without streaming
+/// every row into the plots' envelopes or reading the timeseries back; a run longer than this does
+/// both instead (8 bytes a value: 128 MB).
 const KEPT_VALUES: u64 = 1 << 24;
 
-/// Every row of a run, column by column, when the run is short enough ([`KEPT_VALUES`]).
-struct KeptRows(Option<ColumnRecorder>);
+/// The columns of a run its report reads ([`crate::report::reads_column`]) and its plots draw, every
+/// row, when the run is short enough.
+struct KeptRows(Option<(Vec<usize>, ColumnRecorder)>);
 
 impl KeptRows {
-    fn new(columns: &[String], rows: u64) -> Self {
-        let keep = rows.saturating_mul(columns.len() as u64) <= KEPT_VALUES;
-        Self(keep.then(|| ColumnRecorder::new(columns.len(), rows as usize)))
+    fn new(columns: &[String], rows: u64, kept_values: u64) -> Self {
+        let read: Vec<usize> = (0..columns.len())
+            .filter(|&j| crate::report::reads_column(&columns[j]) || PlotRecorder::plots(columns, j))
+            .collect();
+        let keep = rows.saturating_mul(read.len() as u64) <= kept_values;
+        Self(keep.then(|| {
+            let recorder = ColumnRecorder::new(read.len(), rows as usize);
+            (read, recorder)
+        }))
     }
 
     fn into_table(self, headers: &[String]) -> Result<Option<crate::table::Table>> {
         self.0
-            .map(|kept| crate::table::Table::from_columns("timeseries", headers.to_vec(), kept.columns))
+            .map(|(read, kept)| {
+                let headers = read.iter().map(|&j| headers[j].clone()).collect();
+                crate::table::Table::from_columns("timeseries", headers, kept.columns)
+            })
             .transpose()
     }
 }
 
 impl SampleSink for KeptRows {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
-        match &mut self.0 {
-            Some(kept) => kept.push_row(row),
-            None => Ok(()),
+        if let Some((read, kept)) = &mut self.0 {
+            for (&j, column) in read.iter().zip(&mut kept.columns) {
+                column.push(row[j]);
+            }
         }
+        Ok(())
     }
 }
 
@@ -291,6 +344,30 @@ mod tests {
         // wR1 is off the ground for t > 0.5 s: rows 126..=250 of 251.
         let lift = summary["wheels"]["R1"]["lift_off_fraction"].as_f64().unwrap();
         assert!((lift - 125.0 / 251.0).abs() < 1e-12, "{lift}");
+    }
+
+    /// A run too long to keep in memory streams its plots and reads its report back from the
+    /// files: the same pictures and the same page as the run kept in memory (5 001 rows, more
+    /// than the plots' and the report's points, so both thin).
+    #[test]
+    fn a_run_too_long_to_keep_draws_the_same_plots_and_report() {
+        let text = "duration = 20.0\ndt = 0.001\noutput_rate = 250\n[vehicle]\npreset = \"mbt\"\n";
+        let drawn = |kept_values: u64| {
+            let dir = tempfile::tempdir().unwrap();
+            let ride = Synthetic { step: 0, dt: 0.001, fail_at: None };
+            let loaded = Loaded::from_text("synthetic.toml", text, PathBuf::from(".")).unwrap();
+            let mut session = Session::with_ride(loaded, Box::new(ride));
+            simulate_keeping(&mut session, dir.path(), Format::Csv, true, View::Skip, kept_values).unwrap();
+            ["hull.svg", "seat.svg", "wheels.svg", "report.html"]
+                .map(|name| std::fs::read_to_string(dir.path().join(name)).unwrap())
+        };
+        let (kept, streamed) = (drawn(KEPT_VALUES), drawn(0));
+        for (name, (kept, streamed)) in
+            ["hull.svg", "seat.svg", "wheels.svg", "report.html"].iter().zip(kept.iter().zip(&streamed))
+        {
+            assert!(kept.contains("<polyline") || kept.contains("<path"), "{name} draws lines");
+            assert!(kept == streamed, "{name} differs between the kept and the streamed run");
+        }
     }
 
     #[test]

@@ -13,8 +13,9 @@ use scenario::columns::{PER_WHEEL, SEAT_CHANNELS, WHEEL_START};
 use scenario::SampleSink;
 
 use crate::number::write_number;
-use crate::output::{write_atomic, AtomicFile};
-use crate::plot::{render_svg, Chart, Envelope, Series};
+use crate::output::{AtomicFile, Drawn};
+use crate::plot::{render_svg, thin_columns, Chart, Envelope, Series};
+use crate::table::Table;
 
 /// A timeseries file as rows arrive: timeseries.csv or timeseries.parquet.
 pub trait RowFile: Send + 'static {
@@ -222,9 +223,11 @@ impl SampleSink for Timeseries {
 
 impl SampleSink for PlotRecorder {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
-        let t = row[0];
-        for (j, env) in &mut self.plotted {
-            env.push(t, row[*j]);
+        if let Some(streamed) = &mut self.streamed {
+            let t = row[0];
+            for (&j, env) in self.plotted.iter().zip(streamed) {
+                env.push(t, row[j]);
+            }
         }
         Ok(())
     }
@@ -234,37 +237,57 @@ impl SampleSink for PlotRecorder {
 /// does not grow with the run and the peaks survive.
 const PLOT_POINTS: usize = 3000;
 
-/// The plotted channels of a run, each streamed into a bounded envelope.
+/// The plotted channels of a run: thinned at the end from the rows kept in memory, or, for a run
+/// too long to keep, each streamed into a bounded envelope (the same points).
 pub struct PlotRecorder {
     columns: Vec<String>,
-    /// Envelopes of the plotted columns, by column index.
-    plotted: Vec<(usize, Envelope)>,
+    /// The plotted columns' indices.
+    plotted: Vec<usize>,
+    /// Their envelopes, when streamed.
+    streamed: Option<Vec<Envelope>>,
 }
 
 /// Columns drawn in hull.svg and seat.svg.
 const HULL_PLOTTED: [&str; 3] = ["hull_z", "roll", "pitch"];
 
 impl PlotRecorder {
-    pub fn new(columns: &[String], total_rows: u64) -> Self {
-        let plotted = columns
-            .iter()
-            .enumerate()
-            .filter(|(j, name)| {
-                HULL_PLOTTED.contains(&name.as_str())
-                    || SEAT_CHANNELS.contains(&name.as_str())
-                    || (*j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 0)
-            })
-            .map(|(j, _)| (j, Envelope::new(total_rows as usize, PLOT_POINTS)))
-            .collect();
-        Self { columns: columns.to_vec(), plotted }
+    /// For a run of `total_rows` rows of `columns`, streamed unless the rows are `kept` in memory.
+    pub fn new(columns: &[String], total_rows: u64, kept: bool) -> Self {
+        let plotted: Vec<usize> = (0..columns.len()).filter(|&j| Self::plots(columns, j)).collect();
+        let streamed = (!kept)
+            .then(|| plotted.iter().map(|_| Envelope::new(total_rows as usize, PLOT_POINTS)).collect());
+        Self { columns: columns.to_vec(), plotted, streamed }
     }
 
-    /// Writes hull.svg, seat.svg and wheels.svg into `dir`.
-    pub fn write_plots(self, dir: &Path) -> Result<()> {
+    /// Whether column `j` of `columns` is drawn.
+    pub fn plots(columns: &[String], j: usize) -> bool {
+        let name = columns[j].as_str();
+        HULL_PLOTTED.contains(&name)
+            || SEAT_CHANNELS.contains(&name)
+            || (j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 0)
+    }
+
+    /// hull.svg, seat.svg and wheels.svg, to go into `dir`, from the streamed envelopes or else the
+    /// rows kept in `kept` (which has `t` and every plotted column).
+    pub fn draw(self, dir: &Path, kept: Option<&Table>) -> Result<Drawn> {
+        const NAME: &str = "timeseries";
+        let mut drawn = Drawn::default();
         let mut by_name: std::collections::HashMap<String, Vec<(f64, f64)>> =
             std::collections::HashMap::new();
-        for (j, env) in self.plotted {
-            by_name.insert(self.columns[j].clone(), env.finish());
+        match (self.streamed, kept) {
+            (Some(streamed), _) => {
+                for (&j, env) in self.plotted.iter().zip(streamed) {
+                    by_name.insert(self.columns[j].clone(), env.finish());
+                }
+            }
+            (None, Some(kept)) => {
+                let t = kept.column(NAME, "t")?;
+                for &j in &self.plotted {
+                    let name = &self.columns[j];
+                    by_name.insert(name.clone(), thin_columns(t, kept.column(NAME, name)?, PLOT_POINTS));
+                }
+            }
+            (None, None) => return Err(anyhow!("plots: the rows were neither streamed nor kept")),
         }
         let mut take = |name: &str| by_name.remove(name).unwrap_or_default();
         let chart = |title: &str, y_label: &str, series: Vec<Series>| Chart {
@@ -288,7 +311,7 @@ impl PlotRecorder {
                 ],
             ),
         ];
-        write_atomic(&dir.join("hull.svg"), render_svg(&hull, 1000, 320)?.as_bytes())?;
+        drawn.add(dir.join("hull.svg"), render_svg(&hull, 1000, 320)?);
         let seat = vec![
             chart(
                 "Driver's seat specific force (hull frame)",
@@ -309,7 +332,7 @@ impl PlotRecorder {
                 ],
             ),
         ];
-        write_atomic(&dir.join("seat.svg"), render_svg(&seat, 1000, 320)?.as_bytes())?;
+        drawn.add(dir.join("seat.svg"), render_svg(&seat, 1000, 320)?);
         let mut left = Vec::new();
         let mut right = Vec::new();
         let wheel_names: Vec<String> = self
@@ -331,7 +354,7 @@ impl PlotRecorder {
             chart("Left road wheels: suspension travel (+ = bump)", "travel (m)", left),
             chart("Right road wheels: suspension travel (+ = bump)", "travel (m)", right),
         ];
-        write_atomic(&dir.join("wheels.svg"), render_svg(&wheels, 1000, 320)?.as_bytes())?;
-        Ok(())
+        drawn.add(dir.join("wheels.svg"), render_svg(&wheels, 1000, 320)?);
+        Ok(drawn)
     }
 }
