@@ -10,7 +10,21 @@
 
 /// Appends `v` in the shortest form that reads back to the same `f64` (see the module docs);
 /// zero of either sign is `0`.
+#[inline]
 pub fn write_number(out: &mut String, v: f64) {
+    // most values: Żmij lays them out as wanted but for an integer's `.0`
+    if (1e-4..1e15).contains(&v.abs()) {
+        let mut buffer = zmij::Buffer::new();
+        let shortest = buffer.format_finite(v);
+        out.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
+    } else {
+        write_number_outside_plain(out, v);
+    }
+}
+
+/// [`write_number`] of zero, a value not finite, or one whose magnitude is outside 1e-4..1e15.
+#[inline(never)]
+fn write_number_outside_plain(out: &mut String, v: f64) {
     if v == 0.0 {
         out.push('0');
         return;
@@ -20,35 +34,26 @@ pub fn write_number(out: &mut String, v: f64) {
         let _ = write!(out, "{v}");
         return;
     }
-    let mut buffer = zmij::Buffer::new();
-    let shortest = buffer.format_finite(v);
-    let plain = (1e-4..1e15).contains(&v.abs());
-    // Żmij lays out as wanted but for the integers' `.0`, the `+` of positive exponents and the
-    // bands 1e-5..1e-4 and 1e15..1e16, which it writes plain; only those bands are taken apart
-    // and laid out again.
-    // Żmij writes plain exactly when its shortest digits d have 1e-5 ≤ d < 1e16, which is when
+    // `Display` writes these with an exponent; so does Żmij but for the bands 1e-5..1e-4 and
+    // 1e15..1e16, which it writes plain: only those are taken apart and laid out again. Żmij
+    // writes plain exactly when its shortest digits d have 1e-5 ≤ d < 1e16, which is when
     // 1e-5 ≤ |v| < 1e16: 1e16 is a double, and 1e-5 lies inside the nearest double's rounding
     // interval, so no other double's shortest digits reach either bound from the other side
-    let zmij_plain = (1e-5..1e16).contains(&v.abs());
-    if plain == zmij_plain {
-        if v.abs() >= 1e16 {
-            // `d.ddde+N`: the exponent's sign is the one byte dropped
-            let plus = shortest.bytes().position(|b| b == b'+').unwrap_or(shortest.len());
-            out.push_str(&shortest[..plus]);
-            out.push_str(shortest.get(plus + 1..).unwrap_or(""));
-        } else {
-            out.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
+    let mut buffer = zmij::Buffer::new();
+    let shortest = buffer.format_finite(v);
+    if (1e-5..1e16).contains(&v.abs()) {
+        let (digits, point) = Digits::parse(shortest);
+        if v < 0.0 {
+            out.push('-');
         }
-        return;
-    }
-    let (digits, point) = Digits::parse(shortest);
-    if v < 0.0 {
-        out.push('-');
-    }
-    if plain {
-        digits.write_plain(out, point);
-    } else {
         digits.write_exponent(out, point);
+    } else if v.abs() >= 1e16 {
+        // `d.ddde+N`: the exponent's sign is the one byte dropped
+        let plus = shortest.bytes().position(|b| b == b'+').unwrap_or(shortest.len());
+        out.push_str(&shortest[..plus]);
+        out.push_str(shortest.get(plus + 1..).unwrap_or(""));
+    } else {
+        out.push_str(shortest);
     }
 }
 
@@ -90,28 +95,6 @@ impl Digits {
 
     fn as_str(&self) -> &str {
         std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("0")
-    }
-
-    /// `0.000ddd`, `dd.ddd` or `ddd000`.
-    fn write_plain(&self, out: &mut String, point: i32) {
-        let digits = self.as_str();
-        if point <= 0 {
-            out.push_str("0.");
-            for _ in 0..-point {
-                out.push('0');
-            }
-            out.push_str(digits);
-        } else if (point as usize) < digits.len() {
-            let (whole, fraction) = digits.split_at(point as usize);
-            out.push_str(whole);
-            out.push('.');
-            out.push_str(fraction);
-        } else {
-            out.push_str(digits);
-            for _ in digits.len()..point as usize {
-                out.push('0');
-            }
-        }
     }
 
     /// `d.ddde-7` or `de16`.
