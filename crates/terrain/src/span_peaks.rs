@@ -80,6 +80,43 @@ fn monotone_slope(before: f64, after: f64) -> f64 {
 /// far above the rounding of a chord along a sloping line.
 const NOT_ABOVE: f64 = 1e-9;
 
+/// The index of the first highest of `values` above [`NOT_ABOVE`], or none: what a scan keeping
+/// the first strictly higher value finds, kept in four running maxima (every fourth index each)
+/// so that their comparisons do not wait on one another. Of equal maxima the first index wins,
+/// in each and among the four.
+#[inline]
+fn first_highest(values: &[f64]) -> Option<usize> {
+    const WAYS: usize = 4;
+    let mut highest = [NOT_ABOVE; WAYS];
+    let mut at = [usize::MAX; WAYS];
+    let groups = values.chunks_exact(WAYS);
+    let rest = groups.remainder();
+    for (g, group) in groups.enumerate() {
+        for way in 0..WAYS {
+            let higher = group[way] > highest[way];
+            highest[way] = if higher { group[way] } else { highest[way] };
+            at[way] = if higher { g * WAYS + way } else { at[way] };
+        }
+    }
+    let whole = values.len() - rest.len();
+    for (way, &v) in rest.iter().enumerate() {
+        if v > highest[way] {
+            (highest[way], at[way]) = (v, whole + way);
+        }
+    }
+    let mut best: Option<(f64, usize)> = None;
+    for way in 0..WAYS {
+        if at[way] == usize::MAX {
+            continue;
+        }
+        best = match best {
+            Some((v, i)) if v > highest[way] || (v == highest[way] && i < at[way]) => Some((v, i)),
+            _ => Some((highest[way], at[way])),
+        };
+    }
+    best.map(|(_, i)| i)
+}
+
 /// Per sample of a line, the peak under a span of one length whose rear end stands there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpanPeaks {
@@ -136,24 +173,28 @@ impl SpanPeaks {
             })
             .collect();
         let offset: Vec<f64> = (0..weight.len()).map(|offset| offset as f64 * ds).collect();
+        let mut rises = Vec::with_capacity(weight.len());
         let mut peaks: Vec<(f64, f64, f64)> = (0..nodes)
             .map(|k| {
                 let s = s0 + k as f64 * ds;
                 let (z_rear, z_front) = (height[k], line.at(s + span).0);
                 let per_metre = (z_front - z_rear) / span;
-                let mut best = (s, f64::NEG_INFINITY, 0.0);
-                let mut highest = NOT_ABOVE;
                 let end = nodes.min(k + weight.len());
-                let under =
-                    height[(k + first).min(end)..end].iter().zip(&weight[first..]).zip(&offset[first..]);
-                for ((&z, &w), &d) in under {
-                    let rise = (z - (z_rear + per_metre * d)) * w;
-                    if rise > highest {
-                        highest = rise;
-                        best = (s + d, z, rise);
-                    }
+                let under = &height[(k + first).min(end)..end];
+                let (offset, weight) =
+                    (&offset[first..first + under.len()], &weight[first..first + under.len()]);
+                rises.clear();
+                rises.extend(
+                    under
+                        .iter()
+                        .zip(offset)
+                        .zip(weight)
+                        .map(|((&z, &d), &w)| (z - (z_rear + per_metre * d)) * w),
+                );
+                match first_highest(&rises) {
+                    Some(i) => (s + offset[i], under[i], rises[i]),
+                    None => (s, f64::NEG_INFINITY, 0.0),
                 }
-                best
             })
             .collect();
         // off the line there is no peak, so none at its first and last samples either: a span
@@ -266,6 +307,38 @@ mod tests {
     }
 
     /// On level ground, and on a constant slope, a chord lies on the line: no peak anywhere.
+    /// The four running maxima find what one scan keeping the first strictly higher value finds,
+    /// at every length (whole groups of four and remainders), with ties, NaN and values at or
+    /// below the threshold.
+    #[test]
+    fn four_running_maxima_find_the_scans_first_highest() {
+        let scan = |values: &[f64]| {
+            let mut best = None;
+            let mut highest = NOT_ABOVE;
+            for (i, &v) in values.iter().enumerate() {
+                if v > highest {
+                    (highest, best) = (v, Some(i));
+                }
+            }
+            best
+        };
+        let pool = [f64::NAN, NOT_ABOVE, 0.0, -1.0, 0.5, 0.5, 2.0, 2.0, 3.0, f64::INFINITY];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for len in 0..40 {
+            for _ in 0..200 {
+                let values: Vec<f64> = (0..len)
+                    .map(|_| {
+                        state ^= state << 13;
+                        state ^= state >> 7;
+                        state ^= state << 17;
+                        pool[(state % pool.len() as u64) as usize]
+                    })
+                    .collect();
+                assert_eq!(first_highest(&values), scan(&values), "{values:?}");
+            }
+        }
+    }
+
     #[test]
     fn a_straight_line_has_no_peak() {
         for slope in [0.0, 0.05, -0.2] {
