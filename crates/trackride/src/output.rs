@@ -54,12 +54,26 @@ impl AtomicFile {
     /// The rename is what makes the file appear whole; it is not forced to the disk first
     /// (`fsync`): that guards against the operating system crashing, which a result file, written
     /// again by running again, does not need, and on the default run it cost as much as the run.
+    /// For the same reason a file already at `path` is moved aside and removed rather than renamed
+    /// over: ext4 (`auto_da_alloc`) writes a file renamed over another out to the disk within the
+    /// rename, 5 to 15 ms for the default run's timeseries. Between the two renames no file is at
+    /// `path`; a reader finds the old file whole, none, or the new one whole.
     pub fn commit(mut self) -> Result<()> {
         let writer = self.writer.take().expect("commit once");
         let file = writer.into_inner().map_err(|e| e.into_error()).context("flushing output")?;
         drop(file);
-        fs::rename(&self.temp, &self.path)
-            .with_context(|| format!("moving output into place at '{}'", self.path.display()))
+        let aside = self.temp.with_extension("old");
+        let moved_aside = fs::rename(&self.path, &aside).is_ok();
+        if let Err(e) = fs::rename(&self.temp, &self.path) {
+            if moved_aside {
+                let _ = fs::rename(&aside, &self.path);
+            }
+            return Err(e).with_context(|| format!("moving output into place at '{}'", self.path.display()));
+        }
+        if moved_aside {
+            let _ = fs::remove_file(&aside);
+        }
+        Ok(())
     }
 }
 
@@ -121,4 +135,41 @@ pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
     println!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// A commit over an existing file leaves the new contents at its place and nothing else
+    /// (neither the old file moved aside nor the temporary one); a file dropped uncommitted leaves
+    /// the old contents.
+    #[test]
+    fn a_commit_replaces_the_file_and_leaves_nothing_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("timeseries.csv");
+        write_atomic(&path, b"old\n").unwrap();
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"new\n").unwrap();
+        assert_eq!(names(dir.path()).len(), 2, "the temporary file beside the old one");
+        assert_eq!(fs::read(&path).unwrap(), b"old\n", "the old file whole until the commit");
+        file.commit().unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"new\n");
+        assert_eq!(names(dir.path()), ["timeseries.csv"]);
+
+        let mut dropped = AtomicFile::create(&path).unwrap();
+        dropped.write_all(b"never\n").unwrap();
+        drop(dropped);
+        assert_eq!(fs::read(&path).unwrap(), b"new\n");
+        assert_eq!(names(dir.path()), ["timeseries.csv"]);
+    }
 }
