@@ -473,34 +473,35 @@ impl PlatformFrames {
 pub fn base64_f32(values: &[f32]) -> String {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
-        let n = ((b[0] as u32) << 16) | ((b[1] as u32) << 8) | b[2] as u32;
-        for k in 0..4 {
-            if k <= chunk.len() {
-                out.push(ALPHABET[((n >> (18 - 6 * k)) & 63) as usize] as char);
-            } else {
-                out.push('=');
-            }
-        }
+    let mut out = Vec::with_capacity(bytes.len().div_ceil(3) * 4);
+    let sextet = |n: u32, k: u32| ALPHABET[((n >> (18 - 6 * k)) & 63) as usize];
+    let whole = bytes.chunks_exact(3);
+    let rest = whole.remainder();
+    for chunk in whole {
+        let n = (u32::from(chunk[0]) << 16) | (u32::from(chunk[1]) << 8) | u32::from(chunk[2]);
+        out.extend_from_slice(&[sextet(n, 0), sextet(n, 1), sextet(n, 2), sextet(n, 3)]);
     }
-    out
+    if !rest.is_empty() {
+        let n = (u32::from(rest[0]) << 16) | (u32::from(*rest.get(1).unwrap_or(&0)) << 8);
+        let kept = rest.len() + 1;
+        out.extend((0..4).map(|k| if k < kept { sextet(n, k as u32) } else { b'=' }));
+    }
+    // every byte is from the alphabet or '='
+    String::from_utf8(out).expect("base64 is ASCII")
 }
 
 /// The page for the metadata `meta` and `frames` (and the platform, when the run was cued).
-/// `meta` is view-meta.json's text parsed, in `run` as in `view`: JSON parsing may round a
-/// number's last bit, and both must embed the same numbers.
+/// `meta` is view-meta.json's value, as `view` reads it back from the file.
 pub fn html(meta: &Value, frames: &Frames, platform: Option<&PlatformFrames>) -> Result<String> {
-    let data = json!({
-        "meta": meta,
-        "frames": frames.to_json(),
-        "platform": platform.map(PlatformFrames::to_json),
-    });
-    // "</" cannot occur in the JSON of numbers, names and base64, but a title could hold one;
-    // escaped, it cannot close the script element that carries the data
-    let data = serde_json::to_string(&data)?.replace("</", "<\\/");
+    // the object {"frames", "meta", "platform"} (serde_json's keys in order), written part by
+    // part so the metadata is not copied. "</" cannot occur in the JSON of numbers, the columns'
+    // names and base64 (the frames), but the metadata's title or a platform file's name could
+    // hold one; escaped, it cannot close the script element that carries the data
     let title = escape_html(meta["title"].as_str().unwrap_or("trackride run"));
+    let frames = serde_json::to_string(&frames.to_json())?;
+    let platform = serde_json::to_string(&platform.map(PlatformFrames::to_json))?.replace("</", "<\\/");
+    let meta = serde_json::to_string(meta)?.replace("</", "<\\/");
+    let data = format!("{{\"frames\":{frames},\"meta\":{meta},\"platform\":{platform}}}");
     let page = fill(
         TEMPLATE,
         &[
@@ -701,13 +702,13 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<Value> {
     Ok(value)
 }
 
-/// [`write_meta`]'s file, added to `drawn`.
+/// [`write_meta`]'s file, added to `drawn`; returns its value, which parsing its text gives
+/// (serde_json's `float_roundtrip` reads back every number's bits).
 fn draw_meta(drawn: &mut Drawn, dir: &Path, meta: &Meta) -> Result<Value> {
     let mut text = serde_json::to_string_pretty(meta)?;
     text.push('\n');
-    let value = serde_json::from_str(&text)?;
     drawn.add(dir.join(VIEW_META), text);
-    Ok(value)
+    Ok(serde_json::to_value(meta)?)
 }
 
 #[cfg(test)]
@@ -763,6 +764,9 @@ mod tests {
         assert_eq!(base64_f32(&[1.0]), "AACAPw==");
         assert_eq!(base64_f32(&[]), "");
         assert_eq!(base64_f32(&[1.0, -2.0, 0.5]), "AACAPwAAAMAAAAA/");
+        // Python's base64.b64encode(struct.pack('<ff', 1.0, -2.0)) and of five values
+        assert_eq!(base64_f32(&[1.0, -2.0]), "AACAPwAAAMA=");
+        assert_eq!(base64_f32(&[1.0, -2.0, 0.5, 3.25, -1e-3]), "AACAPwAAAMAAAAA/AABQQG8Sg7o=");
     }
 
     #[test]
