@@ -71,13 +71,14 @@ pub fn thin_columns(x: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> 
         let Some(first) = y[run.clone()].iter().position(|v| !v.is_nan()) else { continue };
         let first = run.start + first;
         let (mut lo, mut hi) = (first, first);
-        for (i, &v) in y.iter().enumerate().take(run.end).skip(first + 1) {
+        let (mut lo_value, mut hi_value) = (y[first], y[first]);
+        for (i, &v) in (first + 1..).zip(&y[first + 1..run.end]) {
             // NaN compares false both ways; strict comparisons keep the first of equal extremes
-            if v < y[lo] {
-                lo = i;
+            if v < lo_value {
+                (lo, lo_value) = (i, v);
             }
-            if v > y[hi] {
-                hi = i;
+            if v > hi_value {
+                (hi, hi_value) = (i, v);
             }
         }
         let (a, b) = (lo.min(hi), lo.max(hi));
