@@ -76,8 +76,10 @@ fn take(x: f64, sum: &mut f64, sum_squares: &mut f64, min: &mut f64, max: &mut f
 }
 
 /// [`RunningStats`] of every column of a row, each kept in an array of its own: a row's values
-/// then go into their sums column after column, lane-wise, each column's sums in the order
-/// [`RunningStats::push`] takes (the same bits).
+/// then go into their sums four columns at a time ([`numerics::lanes`], AVX where the processor
+/// has it), each column's sums in the order [`RunningStats::push`] takes and by its law
+/// ([`take`]: the lanes' least and largest keep the value they hold on a tie or a NaN, as
+/// `f64::min` and `max` do there), so the same bits.
 #[derive(Debug, Clone)]
 struct ColumnStats {
     count: u64,
@@ -85,6 +87,8 @@ struct ColumnStats {
     sum_squares: Vec<f64>,
     min: Vec<f64>,
     max: Vec<f64>,
+    #[cfg(target_arch = "x86_64")]
+    avx: Option<numerics::lanes::Avx>,
 }
 
 impl ColumnStats {
@@ -96,6 +100,8 @@ impl ColumnStats {
             sum_squares: vec![empty.sum_squares; columns],
             min: vec![empty.min; columns],
             max: vec![empty.max; columns],
+            #[cfg(target_arch = "x86_64")]
+            avx: numerics::lanes::Avx::detect(),
         }
     }
 
@@ -103,11 +109,38 @@ impl ColumnStats {
     #[inline]
     fn push_row(&mut self, row: &[f64]) {
         self.count += 1;
+        #[cfg(target_arch = "x86_64")]
+        {
+            match self.avx {
+                // SAFETY: the token shows the processor has AVX
+                Some(token) => unsafe { self.push_row_avx(token, row) },
+                None => self.push_row_on::<numerics::lanes::Sse2x2>((), row),
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.push_row_on::<numerics::lanes::F64x4>((), row);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn push_row_avx(&mut self, token: numerics::lanes::Avx, row: &[f64]) {
+        self.push_row_on::<numerics::lanes::Avx4>(token, row);
+    }
+
+    /// [`Self::push_row`] on the lanes `L`, the columns past the last four one by one.
+    #[inline(always)]
+    fn push_row_on<L: numerics::lanes::Lanes>(&mut self, token: L::Token, row: &[f64]) {
         let n = row.len().min(self.sum.len());
-        let (row, sum, sum_squares) = (&row[..n], &mut self.sum[..n], &mut self.sum_squares[..n]);
-        let (min, max) = (&mut self.min[..n], &mut self.max[..n]);
-        for j in 0..n {
-            take(row[j], &mut sum[j], &mut sum_squares[j], &mut min[j], &mut max[j]);
+        let whole = n - n % numerics::lanes::LANES;
+        for at in (0..whole).step_by(numerics::lanes::LANES) {
+            let x = L::load(token, row, at);
+            (L::load(token, &self.sum, at) + x).store(&mut self.sum, at);
+            (L::load(token, &self.sum_squares, at) + x * x).store(&mut self.sum_squares, at);
+            L::load(token, &self.min, at).min(x).store(&mut self.min, at);
+            L::load(token, &self.max, at).max(x).store(&mut self.max, at);
+        }
+        for (j, &x) in row.iter().enumerate().take(n).skip(whole) {
+            take(x, &mut self.sum[j], &mut self.sum_squares[j], &mut self.min[j], &mut self.max[j]);
         }
     }
 
@@ -384,22 +417,61 @@ mod tests {
         assert!((s.mean() - 0.125).abs() < 1e-15);
     }
 
-    /// The columns' arrays give each column the bits of its own [`RunningStats`].
+    /// The columns' arrays give each column the bits of its own [`RunningStats`], on every lane
+    /// backend, whole groups of four columns and the rest, with signed zeros (ties), infinities,
+    /// subnormals and NaN among the values.
     #[test]
     fn column_stats_are_each_columns_running_stats() {
-        let rows: Vec<Vec<f64>> = (0..37)
-            .map(|i| (0..7).map(|j| ((i * 7 + j) as f64 * 0.731).sin() * 10f64.powi(j - 3)).collect())
-            .collect();
-        let mut columns = ColumnStats::new(7);
-        let mut each = [RunningStats::default(); 7];
-        for row in &rows {
-            columns.push_row(row);
-            row.iter().zip(&mut each).for_each(|(x, s)| s.push(*x));
-        }
-        for (j, s) in each.iter().enumerate() {
-            let c = columns.column(j);
-            let bits = |s: &RunningStats| [s.sum, s.sum_squares, s.min, s.max].map(f64::to_bits);
-            assert_eq!((bits(&c), c.count), (bits(s), s.count), "column {j}");
+        let specials = [0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, 5e-324, -5e-324, f64::NAN, 1e308];
+        for width in [1, 4, 7, 54] {
+            let rows: Vec<Vec<f64>> = (0..37)
+                .map(|i| {
+                    (0..width)
+                        .map(|j| match (i * 7 + j) % 11 {
+                            k if k < specials.len() && i % 3 == 0 => specials[k],
+                            _ => ((i * 7 + j) as f64 * 0.731).sin() * 10f64.powi(j as i32 % 7 - 3),
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut each = vec![RunningStats::default(); width];
+            for row in &rows {
+                row.iter().zip(&mut each).for_each(|(x, s)| s.push(*x));
+            }
+            let check = |columns: &ColumnStats, backend: &str| {
+                for (j, s) in each.iter().enumerate() {
+                    let c = columns.column(j);
+                    // a NaN's sign and payload aside (numerics::lanes); summary.json has null for any
+                    let bits = |s: &RunningStats| {
+                        [s.sum, s.sum_squares, s.min, s.max].map(|v| {
+                            if v.is_nan() {
+                                u64::MAX
+                            } else {
+                                v.to_bits()
+                            }
+                        })
+                    };
+                    assert_eq!((bits(&c), c.count), (bits(s), s.count), "{backend}: column {j} of {width}");
+                }
+            };
+            let mut columns = ColumnStats::new(width);
+            rows.iter().for_each(|row| columns.push_row(row));
+            check(&columns, "the fastest");
+            let mut portable = ColumnStats::new(width);
+            for row in &rows {
+                portable.count += 1;
+                portable.push_row_on::<numerics::lanes::F64x4>((), row);
+            }
+            check(&portable, "portable");
+            #[cfg(target_arch = "x86_64")]
+            {
+                let mut sse2 = ColumnStats::new(width);
+                for row in &rows {
+                    sse2.count += 1;
+                    sse2.push_row_on::<numerics::lanes::Sse2x2>((), row);
+                }
+                check(&sse2, "SSE2");
+            }
         }
     }
 }
