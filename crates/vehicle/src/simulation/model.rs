@@ -437,9 +437,9 @@ impl Model {
             hw(&rear_left, outer[1], true),
             hw(&rear_right, outer[1], false),
         ];
-        let build_envelopes = || -> Vec<terrain::RollingEnvelope> {
-            let line = |left: bool| if left { &terrain.left } else { &terrain.right };
-            rolled.iter().map(|&(left, radius)| terrain::RollingEnvelope::new(line(left), radius)).collect()
+        let build_envelope = |k: usize| {
+            let (left, radius) = rolled[k];
+            terrain::RollingEnvelope::new(if left { &terrain.left } else { &terrain.right }, radius)
         };
         let build_ground_run = || {
             settings.ground_run_contact.then(|| {
@@ -460,7 +460,7 @@ impl Model {
                 GroundRun::new(&ends, [&pin_lines[0], &pin_lines[1]], shoes, pad_give)
             })
         };
-        let (envelopes, ground_run) = both(build_envelopes, build_ground_run);
+        let (ground_run, envelopes) = shared_out(build_ground_run, build_envelope, rolled.len());
         let ground_run = ground_run.filter(GroundRun::any);
         // room for shots fired at run time, so firing does not allocate
         let mut pulses = Vec::with_capacity(events.len() + LIVE_PULSE_CAPACITY);
@@ -642,16 +642,32 @@ fn fit_free_arm_angles(
     Ok(())
 }
 
-/// `(a(), b())`, `a` on a thread of its own where the machine has another core: building a run's
-/// rolling envelopes beside its ground run's peak tables, while nothing else runs yet. Both are
-/// pure, so the results do not depend on where they ran.
-fn both<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> (A, B) {
-    if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
-        return (a(), b());
+/// `(first(), [each(0), .. each(count - 1)])`, shared out with a thread of its own where the
+/// machine has another core: building a run's ground-run peak tables (`first`, the longest) and its
+/// rolling envelopes (`each`), while nothing else runs yet. This thread starts with `first`, the
+/// other with the envelopes, and whichever is free takes the next envelope, so the two finish
+/// together whatever the vehicle. All are pure, so the results do not depend on where they ran.
+fn shared_out<A, T: Send + Sync>(
+    first: impl FnOnce() -> A,
+    each: impl Fn(usize) -> T + Sync,
+    count: usize,
+) -> (A, Vec<T>) {
+    if count == 0 || std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+        return (first(), (0..count).map(each).collect());
     }
-    std::thread::scope(|scope| {
-        let a = scope.spawn(a);
-        let b = b();
-        (a.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)), b)
-    })
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let made: Vec<std::sync::OnceLock<T>> = (0..count).map(|_| std::sync::OnceLock::new()).collect();
+    let take_the_rest = || loop {
+        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let Some(slot) = made.get(k) else { break };
+        let _ = slot.set(each(k));
+    };
+    let a = std::thread::scope(|scope| {
+        let other = scope.spawn(take_the_rest);
+        let a = first();
+        take_the_rest();
+        other.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        a
+    });
+    (a, made.into_iter().map(|slot| slot.into_inner().expect("every index was taken")).collect())
 }
