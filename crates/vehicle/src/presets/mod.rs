@@ -3,6 +3,8 @@
 //! file. Every number's source or derivation is in the files' comments and
 //! docs/vehicle-presets.md.
 
+use std::sync::OnceLock;
+
 use crate::VehicleParams;
 
 /// Names accepted by [`by_name`].
@@ -17,12 +19,17 @@ pub fn source(name: &str) -> Option<&'static str> {
     }
 }
 
-/// The preset called `name` (case-sensitive), if there is one.
+/// The preset called `name` (case-sensitive), if there is one. Each file is read once per
+/// process (a sweep's every run asks for its vehicle) and copied from then on.
 pub fn by_name(name: &str) -> Option<VehicleParams> {
+    static READ: [OnceLock<VehicleParams>; NAMES.len()] = [const { OnceLock::new() }; NAMES.len()];
+    let k = NAMES.iter().position(|&n| n == name)?;
     let text = source(name)?;
-    let params = crate::vehicle_file::from_toml(&format!("preset '{name}'"), text)
-        .unwrap_or_else(|e| panic!("the built-in vehicle file is broken: {e}"));
-    Some(params)
+    let params = READ[k].get_or_init(|| {
+        crate::vehicle_file::from_toml(&format!("preset '{name}'"), text)
+            .unwrap_or_else(|e| panic!("the built-in vehicle file is broken: {e}"))
+    });
+    Some(params.clone())
 }
 
 /// The M113 (5 road wheels a side, wheel radius 0.305 m, 63 single-pin shoes a side, ≈ 11.3 t).
