@@ -72,20 +72,10 @@ pub fn write_run_report(out_dir: &Path) -> Result<()> {
 /// travel) and the seat's angular velocity the comfort evaluation takes when the summary has none.
 /// A run keeping its rows in memory for the page keeps only these.
 pub fn reads_column(name: &str) -> bool {
-    const READ: [&str; 11] = [
-        "t",
-        "s",
-        "hull_z",
-        "roll",
-        "pitch",
-        "driver_ax",
-        "driver_ay",
-        "driver_az",
-        "driver_wx",
-        "driver_wy",
-        "driver_wz",
-    ];
-    READ.contains(&name) || name.starts_with("terrain") || is_travel(name)
+    ["t", "s", "hull_z", "roll", "pitch"].contains(&name)
+        || scenario::columns::SEAT_CHANNELS.contains(&name)
+        || name.starts_with("terrain")
+        || is_travel(name)
 }
 
 /// A road wheel's travel column (`wL1_travel`).
