@@ -4,6 +4,7 @@
 use anyhow::{anyhow, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
+use plotters_backend::{BackendColor, BackendCoord, BackendTextStyle, DrawingErrorKind};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -204,17 +205,169 @@ fn color(index: usize) -> RGBColor {
 /// Renders the charts one above the other into an SVG document.
 pub fn render_svg(charts: &[Chart], width: u32, panel_height: u32) -> Result<String> {
     let mut svg = String::new();
-    {
-        let height = panel_height * charts.len().max(1) as u32;
-        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| anyhow!("drawing: {e}"))?;
-        let panels = root.split_evenly((charts.len().max(1), 1));
-        for (chart, area) in charts.iter().zip(panels.iter()) {
-            draw_chart(area, chart)?;
-        }
-        root.present().map_err(|e| anyhow!("drawing: {e}"))?;
+    let mut points = Vec::new();
+    let height = panel_height * charts.len().max(1) as u32;
+    let backend = Polylines { svg: SVGBackend::with_string(&mut svg, (width, height)), points: &mut points };
+    render_on(backend, charts)?;
+    Ok(Polylines::fill_in(&svg, &points))
+}
+
+/// The charts drawn on `backend`, one panel each, one above the other.
+fn render_on<DB: DrawingBackend>(backend: DB, charts: &[Chart]) -> Result<()> {
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow!("drawing: {e}"))?;
+    let panels = root.split_evenly((charts.len().max(1), 1));
+    for (chart, area) in charts.iter().zip(panels.iter()) {
+        draw_chart(area, chart)?;
     }
-    Ok(svg)
+    root.present().map_err(|e| anyhow!("drawing: {e}"))
+}
+
+/// plotters' SVG backend with the points of its polylines (the series' lines) written here.
+/// plotters formats each point through `core::fmt`, about 1 000 instructions a point and most of
+/// a plot's cost; here each polyline goes to the SVG backend without points, in order, its points
+/// kept as text, and [`Polylines::fill_in`] puts them into the document: the same bytes (test
+/// `fast_polylines_draw_what_plotters_draws`).
+struct Polylines<'a> {
+    svg: SVGBackend<'a>,
+    /// Each polyline's `points` attribute, in the order drawn.
+    points: &'a mut Vec<String>,
+}
+
+impl Polylines<'_> {
+    /// `svg` with every polyline's empty `points` attribute, in order, the text of `points`.
+    fn fill_in(svg: &str, points: &[String]) -> String {
+        const EMPTY_POINTS: &str = "points=\"\"";
+        let mut out = String::with_capacity(svg.len() + points.iter().map(String::len).sum::<usize>());
+        let mut rest = svg;
+        let mut points = points.iter();
+        while let Some(at) = rest.find("<polyline ") {
+            let Some(empty) = rest[at..].find(EMPTY_POINTS) else { break };
+            let Some(text) = points.next() else { break };
+            let value = at + empty + EMPTY_POINTS.len() - 1;
+            out.push_str(&rest[..value]);
+            out.push_str(text);
+            rest = &rest[value..];
+        }
+        out.push_str(rest);
+        out
+    }
+}
+
+/// `v` as `{}` writes it.
+fn push_integer(out: &mut String, v: i32) {
+    let mut digits = [0u8; 11];
+    let mut magnitude = v.unsigned_abs();
+    let mut at = digits.len();
+    loop {
+        at -= 1;
+        digits[at] = b'0' + (magnitude % 10) as u8;
+        magnitude /= 10;
+        if magnitude == 0 {
+            break;
+        }
+    }
+    if v < 0 {
+        at -= 1;
+        digits[at] = b'-';
+    }
+    out.extend(digits[at..].iter().map(|&b| char::from(b)));
+}
+
+impl DrawingBackend for Polylines<'_> {
+    type ErrorType = <SVGBackend<'static> as DrawingBackend>::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.svg.get_size()
+    }
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.ensure_prepared()
+    }
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.present()
+    }
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.draw_pixel(point, color)
+    }
+    fn draw_line<S: plotters_backend::BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.draw_line(from, to, style)
+    }
+    fn draw_rect<S: plotters_backend::BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.draw_rect(upper_left, bottom_right, style, fill)
+    }
+    fn draw_path<S: plotters_backend::BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        // the SVG backend draws nothing of a transparent line, and so keeps no points
+        if style.color().alpha == 0.0 {
+            return Ok(());
+        }
+        let mut text = String::new();
+        for (x, y) in path {
+            push_integer(&mut text, x);
+            text.push(',');
+            push_integer(&mut text, y);
+            text.push(' ');
+        }
+        self.points.push(text);
+        self.svg.draw_path(std::iter::empty(), style)
+    }
+    fn draw_circle<S: plotters_backend::BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.draw_circle(center, radius, style, fill)
+    }
+    fn fill_polygon<S: plotters_backend::BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.fill_polygon(vert, style)
+    }
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.draw_text(text, style, pos)
+    }
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.estimate_text_size(text, style)
+    }
+    fn blit_bitmap(
+        &mut self,
+        pos: BackendCoord,
+        size: (u32, u32),
+        src: &[u8],
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.svg.blit_bitmap(pos, size, src)
+    }
 }
 
 fn finite_extent(values: impl Iterator<Item = f64>, positive_only: bool) -> Option<(f64, f64)> {
@@ -247,7 +400,10 @@ fn padded(range: (f64, f64), log: bool) -> (f64, f64) {
     }
 }
 
-fn draw_chart(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, chart: &Chart) -> Result<()> {
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+) -> Result<()> {
     let xs = chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
     let ys = chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
     let x_range = padded(finite_extent(xs, chart.log_x).unwrap_or((0.1, 1.0)), chart.log_x);
@@ -264,8 +420,8 @@ fn draw_chart(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, chart: &Ch
     }
 }
 
-fn draw_in<X, Y>(
-    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+fn draw_in<DB: DrawingBackend, X, Y>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
     chart: &Chart,
     x_spec: X,
     y_spec: Y,
@@ -424,6 +580,49 @@ mod tests {
                     |p: &[(f64, f64)]| p.iter().map(|&(a, b)| (a.to_bits(), b.to_bits())).collect::<Vec<_>>();
                 assert_eq!(bits(&batch), bits(&streamed), "{n} points into {budget}, pattern {pattern}");
             }
+        }
+    }
+
+    /// The polylines' points written here give plotters' own document, byte for byte: lines,
+    /// dashes, points, a legend, log axes, a series past its panel's range and an empty series;
+    /// and a point's coordinates as `{}` writes them, whatever their sign.
+    #[test]
+    fn fast_polylines_draw_what_plotters_draws() {
+        let wave =
+            |k: f64| (0..700).map(|i| (i as f64 * 0.01, (i as f64 * k).sin() * 3.0)).collect::<Vec<_>>();
+        let charts = vec![
+            Chart {
+                title: "lines <&> dashes".into(),
+                x_label: "t (s)".into(),
+                y_label: "z (m)".into(),
+                series: vec![
+                    Series::line("a", wave(0.05), 0),
+                    Series::dashed("b", wave(0.11), 1),
+                    Series { label: String::new(), points: wave(0.3), style: Style::Points, color: 2 },
+                    Series::line("", Vec::new(), 3),
+                ],
+                y_range: Some((-1.0, 1.0)),
+                ..Default::default()
+            },
+            Chart {
+                title: "log".into(),
+                x_label: "n".into(),
+                y_label: "G".into(),
+                log_x: true,
+                log_y: true,
+                series: vec![Series::line("g", (1..300).map(|i| (i as f64, 1.0 / i as f64)).collect(), 4)],
+                ..Default::default()
+            },
+        ];
+        let ours = render_svg(&charts, 900, 300).unwrap();
+        let mut theirs = String::new();
+        render_on(SVGBackend::with_string(&mut theirs, (900, 600)), &charts).unwrap();
+        assert!(ours.matches("<polyline").count() >= 4, "the lines and the legend's");
+        assert!(ours == theirs, "the documents differ");
+        for v in [0, 7, -7, 10, -10, 999, -1000, i32::MAX, i32::MIN] {
+            let mut text = String::new();
+            push_integer(&mut text, v);
+            assert_eq!(text, v.to_string());
         }
     }
 
