@@ -191,6 +191,98 @@ impl Pieces {
     }
 }
 
+/// The pieces between the samples strictly inside a circle's window, each with its slope and its
+/// resting offset ([`Pieces`]): the circle of `radius` centred above `s`.
+struct InnerPieces<'a> {
+    s: f64,
+    radius: f64,
+    /// The samples' places: piece i runs from `x[i]` to `x[i + 1]`.
+    x: &'a [f64],
+    z: &'a [f64],
+    slope: &'a [f64],
+    shift: &'a [f64],
+}
+
+impl InnerPieces<'_> {
+    /// The highest of the pieces' maxima of ground plus circle, and where it is: of equal maxima
+    /// the first piece's, as one scan keeping the first strictly higher value finds (pieces of
+    /// no length give none). Four pieces at a time on [`numerics::lanes`] (AVX where the
+    /// processor has it), every lane the scalar law's operations, so the same bits.
+    fn highest(&self) -> Option<(f64, f64)> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match numerics::lanes::Avx::detect() {
+                // SAFETY: the token shows the processor has AVX
+                Some(token) => unsafe { self.highest_avx(token) },
+                None => self.highest_on::<numerics::lanes::Sse2x2>(()),
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.highest_on::<numerics::lanes::F64x4>(())
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn highest_avx(&self, token: numerics::lanes::Avx) -> Option<(f64, f64)> {
+        self.highest_on::<numerics::lanes::Avx4>(token)
+    }
+
+    /// Piece `i`'s maximum of ground plus circle and where it is (none for a piece of no length).
+    #[inline(always)]
+    fn piece_max(&self, i: usize) -> Option<(f64, f64)> {
+        let (a, b) = (self.x[i], self.x[i + 1]);
+        if b - a <= 1e-12 {
+            return None;
+        }
+        let x = (self.s + self.shift[i]).clamp(a, b);
+        let u = x - self.s;
+        Some((self.z[i] + self.slope[i] * (x - a) + (self.radius * self.radius - u * u).max(0.0).sqrt(), x))
+    }
+
+    #[inline(always)]
+    fn highest_on<L: numerics::lanes::Lanes>(&self, token: L::Token) -> Option<(f64, f64)> {
+        use numerics::lanes::{LaneMask, LANES};
+        let n = self.z.len();
+        let whole = n - n % LANES;
+        let (s, r2) = (L::splat(token, self.s), self.radius * self.radius);
+        let (mut best, mut best_x, mut best_at) =
+            (L::splat(token, f64::NEG_INFINITY), L::splat(token, 0.0), L::splat(token, -1.0));
+        let mut at = L::from_array(token, [0.0, 1.0, 2.0, 3.0]);
+        for i in (0..whole).step_by(LANES) {
+            let (a, b) = (L::load(token, self.x, i), L::load(token, self.x, i + 1));
+            let x = (s + L::load(token, self.shift, i)).max(a).min(b);
+            let u = x - s;
+            let rim = (-(u * u) + r2).max(L::splat(token, 0.0)).sqrt();
+            let value = L::load(token, self.z, i) + L::load(token, self.slope, i) * (x - a) + rim;
+            let higher = best.lt(value).and(L::splat(token, 1e-12).lt(b - a));
+            best = higher.select(value, best);
+            best_x = higher.select(x, best_x);
+            best_at = higher.select(at, best_at);
+            at = at + LANES as f64;
+        }
+        let mut found: Option<(f64, f64, usize)> = None;
+        let (best, best_x, best_at) = (best.to_array(), best_x.to_array(), best_at.to_array());
+        for lane in 0..LANES {
+            if best_at[lane] < 0.0 {
+                continue;
+            }
+            let (v, x, i) = (best[lane], best_x[lane], best_at[lane] as usize);
+            found = match found {
+                Some(kept) if kept.0 > v || (kept.0 == v && kept.2 < i) => Some(kept),
+                _ => Some((v, x, i)),
+            };
+        }
+        for i in whole..n {
+            if let Some((v, x)) = self.piece_max(i) {
+                if found.is_none_or(|(kept, _, _)| v > kept) {
+                    found = Some((v, x, i));
+                }
+            }
+        }
+        found.map(|(v, x, _)| (v, x))
+    }
+}
+
 /// m, how far ahead of its centre a circle of `radius` rests on a line of slope `m` (1): where the
 /// circle's own slope is −m, mR/√(1 + m²).
 #[inline(always)]
@@ -325,13 +417,17 @@ impl<'a> Ground<'a> {
             piece(&mut best, lo, linear(lo), hi, linear(hi));
         } else {
             piece(&mut best, lo, linear(lo), xs[first], zs[first]);
-            let inner = xs[first..end].windows(2).zip(&zs[first..end]);
-            for ((ab, &za), (&m, &shift)) in
-                inner.zip(pieces.slope[first..].iter().zip(&pieces.shift[first..]))
-            {
-                let (a, b) = (ab[0], ab[1]);
-                if b - a > 1e-12 {
-                    consider(&mut best, a, za, m, shift, b);
+            let inner = InnerPieces {
+                s,
+                radius,
+                x: &xs[first..end],
+                z: &zs[first..end - 1],
+                slope: &pieces.slope[first..end - 1],
+                shift: &pieces.shift[first..end - 1],
+            };
+            if let Some(inner_best) = inner.highest() {
+                if inner_best.0 > best.0 {
+                    best = inner_best;
                 }
             }
             piece(&mut best, xs[end - 1], zs[end - 1], hi, linear(hi));
@@ -518,6 +614,61 @@ mod tests {
                     let under = ground.plain_envelope(s, radius, &Pieces::under(&track, radius, s));
                     assert_eq!((under.0.to_bits(), under.1.to_bits()), (own.0.to_bits(), own.1.to_bits()));
                 }
+            }
+        }
+    }
+
+    /// The inner pieces' highest maximum on every lane backend is what one scan keeping the first
+    /// strictly higher value finds, to the bit, over windows of every length against the four
+    /// lanes, with pieces of no length, repeated samples (ties between pieces) and flat ground.
+    #[test]
+    fn the_inner_pieces_highest_is_the_scans() {
+        let scan = |inner: &InnerPieces| {
+            let mut best: Option<(f64, f64)> = None;
+            for i in 0..inner.z.len() {
+                if let Some((v, x)) = inner.piece_max(i) {
+                    if best.is_none_or(|(kept, _)| v > kept) {
+                        best = Some((v, x));
+                    }
+                }
+            }
+            best
+        };
+        let bits = |found: Option<(f64, f64)>| found.map(|(v, x)| (v.to_bits(), x.to_bits()));
+        let mut state = 0x853c_49e6_748f_ea9bu64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for len in 0..19 {
+            for case in 0..60 {
+                let x: Vec<f64> = (0..=len)
+                    .scan(0.0, |at, _| {
+                        // a piece of no length now and then
+                        *at += if next() % 7 == 0 { 0.0 } else { 0.05 };
+                        Some(*at)
+                    })
+                    .collect();
+                let z: Vec<f64> = (0..len.max(1))
+                    .map(|_| match case % 3 {
+                        0 => 0.1,
+                        1 => [0.0, 0.02, 0.02][(next() % 3) as usize],
+                        _ => (next() % 1000) as f64 * 1e-4,
+                    })
+                    .take(len)
+                    .collect();
+                let slope: Vec<f64> = (0..len).map(|_| [0.0, 0.1, -0.1][(next() % 3) as usize]).collect();
+                let radius = 0.3;
+                let shift: Vec<f64> = slope.iter().map(|&m| resting_offset(m, radius)).collect();
+                let s = x.last().copied().unwrap_or(0.0) * 0.5;
+                let inner = InnerPieces { s, radius, x: &x, z: &z, slope: &slope, shift: &shift };
+                let expected = bits(scan(&inner));
+                assert_eq!(bits(inner.highest()), expected, "len {len}, case {case}");
+                assert_eq!(bits(inner.highest_on::<numerics::lanes::F64x4>(())), expected, "portable");
+                #[cfg(target_arch = "x86_64")]
+                assert_eq!(bits(inner.highest_on::<numerics::lanes::Sse2x2>(())), expected, "SSE2");
             }
         }
     }
