@@ -80,41 +80,84 @@ fn monotone_slope(before: f64, after: f64) -> f64 {
 /// far above the rounding of a chord along a sloping line.
 const NOT_ABOVE: f64 = 1e-9;
 
-/// The index of the first highest of `values` above [`NOT_ABOVE`], or none: what a scan keeping
-/// the first strictly higher value finds, kept in four running maxima (every fourth index each)
-/// so that their comparisons do not wait on one another. Of equal maxima the first index wins,
-/// in each and among the four.
-#[inline]
-fn first_highest(values: &[f64]) -> Option<usize> {
-    const WAYS: usize = 4;
-    let mut highest = [NOT_ABOVE; WAYS];
-    let mut at = [usize::MAX; WAYS];
-    let groups = values.chunks_exact(WAYS);
-    let rest = groups.remainder();
-    for (g, group) in groups.enumerate() {
-        for way in 0..WAYS {
-            let higher = group[way] > highest[way];
-            highest[way] = if higher { group[way] } else { highest[way] };
-            at[way] = if higher { g * WAYS + way } else { at[way] };
-        }
+/// The samples strictly inside a span, the margin off either end, whose rear end stands on a
+/// sample of height `z_rear` with the chord rising `per_metre` to the front end: their heights
+/// `under`, their offsets from the rear end (m) and their fades.
+struct Rises<'a> {
+    under: &'a [f64],
+    offset: &'a [f64],
+    weight: &'a [f64],
+    z_rear: f64,
+    per_metre: f64,
+}
+
+impl Rises<'_> {
+    /// Sample `i`'s faded rise above the chord.
+    #[inline(always)]
+    fn at(&self, i: usize) -> f64 {
+        (self.under[i] - (self.z_rear + self.per_metre * self.offset[i])) * self.weight[i]
     }
-    let whole = values.len() - rest.len();
-    for (way, &v) in rest.iter().enumerate() {
-        if v > highest[way] {
-            (highest[way], at[way]) = (v, whole + way);
+
+    /// The first sample whose rise is highest and above [`NOT_ABOVE`], and that rise, or none:
+    /// what a scan keeping the first strictly higher rise finds. Four samples at a time on
+    /// [`numerics::lanes`] (AVX where the processor has it), every lane the scalar law's
+    /// operations, so that their comparisons do not wait on one another; of equal rises the
+    /// first sample wins, in each lane and among the four.
+    fn first_highest(&self) -> Option<(usize, f64)> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match numerics::lanes::Avx::detect() {
+                // SAFETY: the token shows the processor has AVX
+                Some(token) => unsafe { self.first_highest_avx(token) },
+                None => self.first_highest_on::<numerics::lanes::Sse2x2>(()),
+            }
         }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.first_highest_on::<numerics::lanes::F64x4>(())
     }
-    let mut best: Option<(f64, usize)> = None;
-    for way in 0..WAYS {
-        if at[way] == usize::MAX {
-            continue;
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn first_highest_avx(&self, token: numerics::lanes::Avx) -> Option<(usize, f64)> {
+        self.first_highest_on::<numerics::lanes::Avx4>(token)
+    }
+
+    #[inline(always)]
+    fn first_highest_on<L: numerics::lanes::Lanes>(&self, token: L::Token) -> Option<(usize, f64)> {
+        use numerics::lanes::{LaneMask, LANES};
+        let n = self.under.len();
+        let whole = n - n % LANES;
+        let (z_rear, per_metre) = (L::splat(token, self.z_rear), L::splat(token, self.per_metre));
+        let (mut highest, mut highest_at) = (L::splat(token, NOT_ABOVE), L::splat(token, -1.0));
+        let mut at = L::from_array(token, [0.0, 1.0, 2.0, 3.0]);
+        for i in (0..whole).step_by(LANES) {
+            let chord = z_rear + per_metre * L::load(token, self.offset, i);
+            let rise = (L::load(token, self.under, i) - chord) * L::load(token, self.weight, i);
+            let higher = highest.lt(rise);
+            highest = higher.select(rise, highest);
+            highest_at = higher.select(at, highest_at);
+            at = at + LANES as f64;
         }
-        best = match best {
-            Some((v, i)) if v > highest[way] || (v == highest[way] && i < at[way]) => Some((v, i)),
-            _ => Some((highest[way], at[way])),
-        };
+        let (highest, highest_at) = (highest.to_array(), highest_at.to_array());
+        let mut best: Option<(usize, f64)> = None;
+        for lane in 0..LANES {
+            if highest_at[lane] < 0.0 {
+                continue;
+            }
+            let (i, v) = (highest_at[lane] as usize, highest[lane]);
+            best = match best {
+                Some(kept) if kept.1 > v || (kept.1 == v && kept.0 < i) => Some(kept),
+                _ => Some((i, v)),
+            };
+        }
+        for i in whole..n {
+            let v = self.at(i);
+            if v > best.map_or(NOT_ABOVE, |(_, kept)| kept) {
+                best = Some((i, v));
+            }
+        }
+        best
     }
-    best.map(|(_, i)| i)
 }
 
 /// Per sample of a line, the peak under a span of one length whose rear end stands there.
@@ -173,7 +216,6 @@ impl SpanPeaks {
             })
             .collect();
         let offset: Vec<f64> = (0..weight.len()).map(|offset| offset as f64 * ds).collect();
-        let mut rises = Vec::with_capacity(weight.len());
         let mut peaks: Vec<(f64, f64, f64)> = (0..nodes)
             .map(|k| {
                 let s = s0 + k as f64 * ds;
@@ -183,16 +225,8 @@ impl SpanPeaks {
                 let under = &height[(k + first).min(end)..end];
                 let (offset, weight) =
                     (&offset[first..first + under.len()], &weight[first..first + under.len()]);
-                rises.clear();
-                rises.extend(
-                    under
-                        .iter()
-                        .zip(offset)
-                        .zip(weight)
-                        .map(|((&z, &d), &w)| (z - (z_rear + per_metre * d)) * w),
-                );
-                match first_highest(&rises) {
-                    Some(i) => (s + offset[i], under[i], rises[i]),
+                match (Rises { under, offset, weight, z_rear, per_metre }).first_highest() {
+                    Some((i, rise)) => (s + offset[i], under[i], rise),
                     None => (s, f64::NEG_INFINITY, 0.0),
                 }
             })
@@ -306,39 +340,51 @@ mod tests {
         RollingEnvelope::new(&TrackProfile::new(0.0, ds, samples), 1e-3)
     }
 
-    /// On level ground, and on a constant slope, a chord lies on the line: no peak anywhere.
-    /// The four running maxima find what one scan keeping the first strictly higher value finds,
-    /// at every length (whole groups of four and remainders), with ties, NaN and values at or
-    /// below the threshold.
+    /// The rises' first highest on every lane backend is what one scan keeping the first strictly
+    /// higher rise finds, to the bit, at every length (whole groups of four and remainders), with
+    /// ties, NaN, values at or below the threshold, and a sloping chord with fades.
     #[test]
-    fn four_running_maxima_find_the_scans_first_highest() {
-        let scan = |values: &[f64]| {
+    fn the_rises_first_highest_is_the_scans() {
+        let scan = |rises: &Rises| {
             let mut best = None;
             let mut highest = NOT_ABOVE;
-            for (i, &v) in values.iter().enumerate() {
+            for i in 0..rises.under.len() {
+                let v = rises.at(i);
                 if v > highest {
-                    (highest, best) = (v, Some(i));
+                    (highest, best) = (v, Some((i, v)));
                 }
             }
             best
         };
+        let bits = |found: Option<(usize, f64)>| found.map(|(i, v)| (i, v.to_bits()));
         let pool = [f64::NAN, NOT_ABOVE, 0.0, -1.0, 0.5, 0.5, 2.0, 2.0, 3.0, f64::INFINITY];
         let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
         for len in 0..40 {
-            for _ in 0..200 {
-                let values: Vec<f64> = (0..len)
-                    .map(|_| {
-                        state ^= state << 13;
-                        state ^= state >> 7;
-                        state ^= state << 17;
-                        pool[(state % pool.len() as u64) as usize]
-                    })
-                    .collect();
-                assert_eq!(first_highest(&values), scan(&values), "{values:?}");
+            for case in 0..200 {
+                let under: Vec<f64> = (0..len).map(|_| pool[(next() % pool.len() as u64) as usize]).collect();
+                let offset: Vec<f64> = (0..len).map(|i| i as f64 * 0.05).collect();
+                let (weight, z_rear, per_metre): (Vec<f64>, f64, f64) = if case % 2 == 0 {
+                    (vec![1.0; len], 0.0, 0.0)
+                } else {
+                    ((0..len).map(|i| (i as f64 / len as f64).min(1.0)).collect(), 0.25, -0.3)
+                };
+                let rises = Rises { under: &under, offset: &offset, weight: &weight, z_rear, per_metre };
+                let expected = bits(scan(&rises));
+                assert_eq!(bits(rises.first_highest()), expected, "{under:?}");
+                assert_eq!(bits(rises.first_highest_on::<numerics::lanes::F64x4>(())), expected, "portable");
+                #[cfg(target_arch = "x86_64")]
+                assert_eq!(bits(rises.first_highest_on::<numerics::lanes::Sse2x2>(())), expected, "SSE2");
             }
         }
     }
 
+    /// On level ground, and on a constant slope, a chord lies on the line: no peak anywhere.
     #[test]
     fn a_straight_line_has_no_peak() {
         for slope in [0.0, 0.05, -0.2] {
