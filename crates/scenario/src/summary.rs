@@ -4,6 +4,7 @@
 //! Memory: statistics are running sums; only the six seat channels are kept whole, as `f32` at the
 //! output rate, because ISO 2631 evaluation needs the full signals (60 s at 1 kHz: 1.4 MB).
 
+use numerics::lanes::{LaneBackend, LaneWork};
 use serde_json::{json, Map, Value};
 
 use crate::columns::{DISTANCE, HULL_ALPHA_COLUMNS, PER_WHEEL, SEAT_CHANNELS, SEAT_START, WHEEL_START};
@@ -87,8 +88,7 @@ struct ColumnStats {
     sum_squares: Vec<f64>,
     min: Vec<f64>,
     max: Vec<f64>,
-    #[cfg(target_arch = "x86_64")]
-    avx: Option<numerics::lanes::Avx>,
+    lanes: LaneBackend,
 }
 
 impl ColumnStats {
@@ -100,8 +100,7 @@ impl ColumnStats {
             sum_squares: vec![empty.sum_squares; columns],
             min: vec![empty.min; columns],
             max: vec![empty.max; columns],
-            #[cfg(target_arch = "x86_64")]
-            avx: numerics::lanes::Avx::detect(),
+            lanes: LaneBackend::fastest(),
         }
     }
 
@@ -109,24 +108,25 @@ impl ColumnStats {
     #[inline]
     fn push_row(&mut self, row: &[f64]) {
         self.count += 1;
-        #[cfg(target_arch = "x86_64")]
-        {
-            match self.avx {
-                // SAFETY: the token shows the processor has AVX
-                Some(token) => unsafe { self.push_row_avx(token, row) },
-                None => self.push_row_on::<numerics::lanes::Sse2x2>((), row),
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.push_row_on::<numerics::lanes::F64x4>((), row);
+        self.lanes.run(RowIntoStats { stats: self, row });
     }
+}
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn push_row_avx(&mut self, token: numerics::lanes::Avx, row: &[f64]) {
-        self.push_row_on::<numerics::lanes::Avx4>(token, row);
+/// [`ColumnStats::push_row`] as [`LaneWork`].
+struct RowIntoStats<'a> {
+    stats: &'a mut ColumnStats,
+    row: &'a [f64],
+}
+
+impl LaneWork for RowIntoStats<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: numerics::lanes::Lanes>(self, token: L::Token) {
+        self.stats.push_row_on::<L>(token, self.row);
     }
+}
 
+impl ColumnStats {
     /// [`Self::push_row`] on the lanes `L`, the columns past the last four one by one.
     #[inline(always)]
     fn push_row_on<L: numerics::lanes::Lanes>(&mut self, token: L::Token, row: &[f64]) {
@@ -454,23 +454,10 @@ mod tests {
                     assert_eq!((bits(&c), c.count), (bits(s), s.count), "{backend}: column {j} of {width}");
                 }
             };
-            let mut columns = ColumnStats::new(width);
-            rows.iter().for_each(|row| columns.push_row(row));
-            check(&columns, "the fastest");
-            let mut portable = ColumnStats::new(width);
-            for row in &rows {
-                portable.count += 1;
-                portable.push_row_on::<numerics::lanes::F64x4>((), row);
-            }
-            check(&portable, "portable");
-            #[cfg(target_arch = "x86_64")]
-            {
-                let mut sse2 = ColumnStats::new(width);
-                for row in &rows {
-                    sse2.count += 1;
-                    sse2.push_row_on::<numerics::lanes::Sse2x2>((), row);
-                }
-                check(&sse2, "SSE2");
+            for lanes in LaneBackend::all() {
+                let mut columns = ColumnStats { lanes, ..ColumnStats::new(width) };
+                rows.iter().for_each(|row| columns.push_row(row));
+                check(&columns, &format!("{lanes:?}"));
             }
         }
     }

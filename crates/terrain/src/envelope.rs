@@ -209,25 +209,9 @@ impl InnerPieces<'_> {
     /// no length give none). Four pieces at a time on [`numerics::lanes`] (AVX where the
     /// processor has it), every lane the scalar law's operations, so the same bits.
     fn highest(&self) -> Option<(f64, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            match numerics::lanes::Avx::detect() {
-                // SAFETY: the token shows the processor has AVX
-                Some(token) => unsafe { self.highest_avx(token) },
-                None => self.highest_on::<numerics::lanes::Sse2x2>(()),
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.highest_on::<numerics::lanes::F64x4>(())
+        numerics::lanes::LaneBackend::fastest().run(self)
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn highest_avx(&self, token: numerics::lanes::Avx) -> Option<(f64, f64)> {
-        self.highest_on::<numerics::lanes::Avx4>(token)
-    }
-
-    /// Piece `i`'s maximum of ground plus circle and where it is (none for a piece of no length).
     #[inline(always)]
     fn piece_max(&self, i: usize) -> Option<(f64, f64)> {
         let (a, b) = (self.x[i], self.x[i + 1]);
@@ -239,6 +223,7 @@ impl InnerPieces<'_> {
         Some((self.z[i] + self.slope[i] * (x - a) + (self.radius * self.radius - u * u).max(0.0).sqrt(), x))
     }
 
+    /// [`Self::highest`] on the lanes `L`, the pieces past the last four one by one.
     #[inline(always)]
     fn highest_on<L: numerics::lanes::Lanes>(&self, token: L::Token) -> Option<(f64, f64)> {
         use numerics::lanes::{LaneMask, LANES};
@@ -260,18 +245,9 @@ impl InnerPieces<'_> {
             best_at = higher.select(at, best_at);
             at = at + LANES as f64;
         }
-        let mut found: Option<(f64, f64, usize)> = None;
         let (best, best_x, best_at) = (best.to_array(), best_x.to_array(), best_at.to_array());
-        for lane in 0..LANES {
-            if best_at[lane] < 0.0 {
-                continue;
-            }
-            let (v, x, i) = (best[lane], best_x[lane], best_at[lane] as usize);
-            found = match found {
-                Some(kept) if kept.0 > v || (kept.0 == v && kept.2 < i) => Some(kept),
-                _ => Some((v, x, i)),
-            };
-        }
+        let mut found = numerics::lanes::first_highest_lane(best, best_at)
+            .map(|lane| (best[lane], best_x[lane], best_at[lane] as usize));
         for i in whole..n {
             if let Some((v, x)) = self.piece_max(i) {
                 if found.is_none_or(|(kept, _, _)| v > kept) {
@@ -280,6 +256,14 @@ impl InnerPieces<'_> {
             }
         }
         found.map(|(v, x, _)| (v, x))
+    }
+}
+
+impl numerics::lanes::LaneWork for &InnerPieces<'_> {
+    type Output = Option<(f64, f64)>;
+    #[inline(always)]
+    fn run<L: numerics::lanes::Lanes>(self, token: L::Token) -> Self::Output {
+        self.highest_on::<L>(token)
     }
 }
 
@@ -666,9 +650,9 @@ mod tests {
                 let inner = InnerPieces { s, radius, x: &x, z: &z, slope: &slope, shift: &shift };
                 let expected = bits(scan(&inner));
                 assert_eq!(bits(inner.highest()), expected, "len {len}, case {case}");
-                assert_eq!(bits(inner.highest_on::<numerics::lanes::F64x4>(())), expected, "portable");
-                #[cfg(target_arch = "x86_64")]
-                assert_eq!(bits(inner.highest_on::<numerics::lanes::Sse2x2>(())), expected, "SSE2");
+                for lanes in numerics::lanes::LaneBackend::all() {
+                    assert_eq!(bits(lanes.run(&inner)), expected, "{lanes:?}: len {len}, case {case}");
+                }
             }
         }
     }

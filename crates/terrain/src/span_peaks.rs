@@ -104,24 +104,10 @@ impl Rises<'_> {
     /// operations, so that their comparisons do not wait on one another; of equal rises the
     /// first sample wins, in each lane and among the four.
     fn first_highest(&self) -> Option<(usize, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            match numerics::lanes::Avx::detect() {
-                // SAFETY: the token shows the processor has AVX
-                Some(token) => unsafe { self.first_highest_avx(token) },
-                None => self.first_highest_on::<numerics::lanes::Sse2x2>(()),
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.first_highest_on::<numerics::lanes::F64x4>(())
+        numerics::lanes::LaneBackend::fastest().run(self)
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn first_highest_avx(&self, token: numerics::lanes::Avx) -> Option<(usize, f64)> {
-        self.first_highest_on::<numerics::lanes::Avx4>(token)
-    }
-
+    /// [`Self::first_highest`] on the lanes `L`, the samples past the last four one by one.
     #[inline(always)]
     fn first_highest_on<L: numerics::lanes::Lanes>(&self, token: L::Token) -> Option<(usize, f64)> {
         use numerics::lanes::{LaneMask, LANES};
@@ -139,17 +125,8 @@ impl Rises<'_> {
             at = at + LANES as f64;
         }
         let (highest, highest_at) = (highest.to_array(), highest_at.to_array());
-        let mut best: Option<(usize, f64)> = None;
-        for lane in 0..LANES {
-            if highest_at[lane] < 0.0 {
-                continue;
-            }
-            let (i, v) = (highest_at[lane] as usize, highest[lane]);
-            best = match best {
-                Some(kept) if kept.1 > v || (kept.1 == v && kept.0 < i) => Some(kept),
-                _ => Some((i, v)),
-            };
-        }
+        let mut best = numerics::lanes::first_highest_lane(highest, highest_at)
+            .map(|lane| (highest_at[lane] as usize, highest[lane]));
         for i in whole..n {
             let v = self.at(i);
             if v > best.map_or(NOT_ABOVE, |(_, kept)| kept) {
@@ -157,6 +134,14 @@ impl Rises<'_> {
             }
         }
         best
+    }
+}
+
+impl numerics::lanes::LaneWork for &Rises<'_> {
+    type Output = Option<(usize, f64)>;
+    #[inline(always)]
+    fn run<L: numerics::lanes::Lanes>(self, token: L::Token) -> Self::Output {
+        self.first_highest_on::<L>(token)
     }
 }
 
@@ -377,9 +362,9 @@ mod tests {
                 let rises = Rises { under: &under, offset: &offset, weight: &weight, z_rear, per_metre };
                 let expected = bits(scan(&rises));
                 assert_eq!(bits(rises.first_highest()), expected, "{under:?}");
-                assert_eq!(bits(rises.first_highest_on::<numerics::lanes::F64x4>(())), expected, "portable");
-                #[cfg(target_arch = "x86_64")]
-                assert_eq!(bits(rises.first_highest_on::<numerics::lanes::Sse2x2>(())), expected, "SSE2");
+                for lanes in numerics::lanes::LaneBackend::all() {
+                    assert_eq!(bits(lanes.run(&rises)), expected, "{lanes:?}: {under:?}");
+                }
             }
         }
     }

@@ -56,10 +56,12 @@ macro_rules! assign_ops_from_binary {
     };
 }
 
+mod backend;
 mod portable;
 #[cfg(target_arch = "x86_64")]
 mod x86;
 
+pub use backend::{first_highest_lane, LaneBackend, LaneWork};
 pub use portable::{F64x4, Mask4};
 #[cfg(target_arch = "x86_64")]
 pub use x86::{Avx, Avx4, AvxMask, Sse2Mask, Sse2x2};

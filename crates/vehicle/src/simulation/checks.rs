@@ -77,7 +77,8 @@ pub(super) fn after_step(
 #[cfg(test)]
 mod tests {
     use crate::error::VehicleError;
-    use crate::simulation::test_runs::{lane_backends, rough_run};
+    use crate::simulation::test_runs::rough_run;
+    use numerics::lanes::LaneBackend;
 
     /// A road wheel thrown 0.55 m up (its arm, 0.45 m long and 0.45 rad below the hull's x axis
     /// at rest, then points 0.9 rad above it: a swing of ≈ 1.35 rad) is reported as an arm swung
@@ -85,7 +86,7 @@ mod tests {
     /// the wheel-by-wheel check names it).
     #[test]
     fn an_arm_swung_past_its_limit_is_reported() {
-        for lanes in lane_backends() {
+        for lanes in LaneBackend::all() {
             let mut sim = rough_run(crate::presets::mbt(), lanes);
             for _ in 0..100 {
                 sim.step().unwrap();

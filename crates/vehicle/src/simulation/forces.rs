@@ -284,7 +284,7 @@ impl Model {
 mod tests {
     use crate::manoeuvre::Manoeuvre;
     use crate::simulation::lanes::LaneBackend;
-    use crate::simulation::test_runs::{lane_backends, rough_run};
+    use crate::simulation::test_runs::rough_run;
     use crate::simulation::Simulation;
 
     /// The incremental (trigonometry-free) arm tracking stays on the exact inverse of the arm
@@ -318,7 +318,7 @@ mod tests {
             terrain::TrackProfile::new(0.0, 0.05, z.collect())
         };
         let ground = terrain::Profile { gauge: vehicle.track.gauge, left: line(0.0), right: line(1.3) };
-        for lanes in lane_backends() {
+        for lanes in LaneBackend::all() {
             let mut sim =
                 Simulation::new(vehicle.clone(), ground.clone(), Manoeuvre::constant(10.0), Vec::new(), 1e-3)
                     .unwrap();

@@ -1,67 +1,11 @@
-//! The instruction sets the road-wheel passes run on: [`LaneBackend`] picks one at run time
-//! (AVX where the processor has it, SSE2 on any other x86-64, plain arrays elsewhere, all with
-//! the same bits), and [`LaneWork`] is work written once over all of them. [`run_avx`] is the one
-//! place compiled for AVX: everything the work calls must be `#[inline(always)]` generic code to
-//! be compiled with it.
+//! The road-wheel passes as [`numerics::lanes::LaneWork`]: written once over the lane backends,
+//! run on the one [`LaneBackend`] picks.
 
-#[cfg(target_arch = "x86_64")]
-use numerics::lanes::{Avx, Avx4, Sse2x2};
-use numerics::lanes::{F64x4, Lanes};
+use numerics::lanes::Lanes;
+pub(super) use numerics::lanes::{LaneBackend, LaneWork};
 
 use crate::params::MAX_WHEELS;
 use crate::running_gear::road_wheels::RoadWheels;
-
-/// The [`numerics::lanes`] backend of the road-wheel passes: same bits on each.
-#[derive(Debug, Clone, Copy)]
-pub(super) enum LaneBackend {
-    #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
-    Portable,
-    #[cfg(target_arch = "x86_64")]
-    Sse2,
-    #[cfg(target_arch = "x86_64")]
-    Avx(numerics::lanes::Avx),
-}
-
-/// Work written once over the lane backends ([`LaneBackend::run`] picks one).
-pub(super) trait LaneWork {
-    type Output;
-    fn run<V: Lanes>(self, token: V::Token) -> Self::Output;
-}
-
-impl LaneBackend {
-    /// `work` on this backend's instructions.
-    #[inline]
-    pub(super) fn run<W: LaneWork>(self, work: W) -> W::Output {
-        match self {
-            LaneBackend::Portable => work.run::<F64x4>(()),
-            #[cfg(target_arch = "x86_64")]
-            LaneBackend::Sse2 => work.run::<Sse2x2>(()),
-            // SAFETY: the token shows the processor has AVX
-            #[cfg(target_arch = "x86_64")]
-            LaneBackend::Avx(token) => unsafe { run_avx(token, work) },
-        }
-    }
-
-    /// The widest this processor runs.
-    pub(super) fn fastest() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        {
-            numerics::lanes::Avx::detect().map_or(LaneBackend::Sse2, LaneBackend::Avx)
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            LaneBackend::Portable
-        }
-    }
-}
-
-/// `work` compiled for AVX: four lanes to an instruction, the same operations as on the other
-/// backends and so the same bits.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn run_avx<W: LaneWork>(token: Avx, work: W) -> W::Output {
-    work.run::<Avx4>(token)
-}
 
 /// [`RoadWheels::advance`] as [`LaneWork`]: one semi-implicit Euler step of the wheels' heights.
 pub(super) struct AdvanceWheels<'a> {
@@ -83,14 +27,14 @@ impl LaneWork for AdvanceWheels<'_> {
 #[cfg(test)]
 mod tests {
     use super::LaneBackend;
-    use crate::simulation::test_runs::{lane_backends, rough_run};
+    use crate::simulation::test_runs::rough_run;
     use crate::simulation::Simulation;
 
     /// The road-wheel passes give the same bits on every lane backend (portable, SSE2, and AVX
     /// where the test machine has it), so a run reproduces on any processor.
     #[test]
     fn every_lane_backend_gives_the_same_bits() {
-        let backends = lane_backends();
+        let backends = LaneBackend::all();
         for vehicle in [crate::presets::mbt(), crate::presets::m113()] {
             let mut runs: Vec<_> = backends.iter().map(|&lanes| rough_run(vehicle.clone(), lanes)).collect();
             for _ in 0..2000 {

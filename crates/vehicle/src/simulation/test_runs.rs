@@ -17,17 +17,3 @@ pub(super) fn rough_run(vehicle: VehicleParams, lanes: LaneBackend) -> Simulatio
     sim.model.lanes = lanes;
     sim
 }
-
-/// Every lane backend the test machine runs.
-pub(super) fn lane_backends() -> Vec<LaneBackend> {
-    [
-        Some(LaneBackend::Portable),
-        #[cfg(target_arch = "x86_64")]
-        Some(LaneBackend::Sse2),
-        #[cfg(target_arch = "x86_64")]
-        numerics::lanes::Avx::detect().map(LaneBackend::Avx),
-    ]
-    .into_iter()
-    .flatten()
-    .collect()
-}
