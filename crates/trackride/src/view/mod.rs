@@ -694,15 +694,7 @@ pub fn draw_run_view(
     Ok(drawn)
 }
 
-/// Writes `dir/view-meta.json`; returns its text parsed, as `trackride view` will read it.
-pub fn write_meta(dir: &Path, meta: &Meta) -> Result<Value> {
-    let mut drawn = Drawn::default();
-    let value = draw_meta(&mut drawn, dir, meta)?;
-    drawn.write()?;
-    Ok(value)
-}
-
-/// [`write_meta`]'s file, added to `drawn`; returns its value, which parsing its text gives
+/// view-meta.json of `meta` into `dir`, added to `drawn`; returns its value, which parsing its text gives
 /// (serde_json's `float_roundtrip` reads back every number's bits).
 fn draw_meta(drawn: &mut Drawn, dir: &Path, meta: &Meta) -> Result<Value> {
     let mut text = serde_json::to_string_pretty(meta)?;
