@@ -490,17 +490,22 @@ pub fn base64_f32(values: &[f32]) -> String {
     String::from_utf8(out).expect("base64 is ASCII")
 }
 
-/// The page for the metadata `meta` and `frames` (and the platform, when the run was cued).
-/// `meta` is view-meta.json's value, as `view` reads it back from the file.
-pub fn html(meta: &Value, frames: &Frames, platform: Option<&PlatformFrames>) -> Result<String> {
-    // the object {"frames", "meta", "platform"} (serde_json's keys in order), written part by
-    // part so the metadata is not copied. "</" cannot occur in the JSON of numbers, the columns'
-    // names and base64 (the frames), but the metadata's title or a platform file's name could
-    // hold one; escaped, it cannot close the script element that carries the data
-    let title = escape_html(meta["title"].as_str().unwrap_or("trackride run"));
+/// The page for the metadata and `frames` (and the platform, when the run was cued). `meta_text`
+/// is view-meta.json's text, `title` the title it holds.
+pub fn html(
+    meta_text: &str,
+    title: &str,
+    frames: &Frames,
+    platform: Option<&PlatformFrames>,
+) -> Result<String> {
+    // the object {"frames", "meta", "platform"}, written part by part. "</" cannot occur in the
+    // JSON of numbers, the columns' names and base64 (the frames), but the metadata's title or a
+    // platform file's name could hold one; escaped, it cannot close the script element that
+    // carries the data
+    let title = escape_html(title);
     let frames = serde_json::to_string(&frames.to_json())?;
     let platform = serde_json::to_string(&platform.map(PlatformFrames::to_json))?.replace("</", "<\\/");
-    let meta = serde_json::to_string(meta)?.replace("</", "<\\/");
+    let meta = compact_json(meta_text).replace("</", "<\\/");
     let data = format!("{{\"frames\":{frames},\"meta\":{meta},\"platform\":{platform}}}");
     let page = fill(
         TEMPLATE,
@@ -512,6 +517,25 @@ pub fn html(meta: &Value, frames: &Frames, platform: Option<&PlatformFrames>) ->
         ],
     );
     Ok(page)
+}
+
+/// `json` (valid JSON text) without the whitespace between its tokens: what `serde_json::to_string`
+/// writes of the value `serde_json::to_string_pretty` wrote as `json`, without serializing it again.
+fn compact_json(json: &str) -> String {
+    let mut out = Vec::with_capacity(json.len());
+    let (mut in_string, mut escaped) = (false, false);
+    for &b in json.as_bytes() {
+        if in_string {
+            (in_string, escaped) = (escaped || b != b'"', !escaped && b == b'\\');
+        } else if matches!(b, b' ' | b'\n' | b'\r' | b'\t') {
+            continue;
+        } else {
+            in_string = b == b'"';
+        }
+        out.push(b);
+    }
+    // only ASCII whitespace outside strings was left out: still UTF-8
+    String::from_utf8(out).expect("JSON text less its whitespace is UTF-8")
 }
 
 /// `template` with every `{{KEY}}` of `values` replaced; the inserted text is not searched again.
@@ -549,11 +573,12 @@ pub const THREE_VERSION: &str = "0.170.0";
 /// Writes `dir/view.html` (through a temporary file, renamed into place).
 pub fn write_html(
     dir: &Path,
-    meta: &Value,
+    meta_text: &str,
+    title: &str,
     frames: &Frames,
     platform: Option<&PlatformFrames>,
 ) -> Result<()> {
-    let page = html(meta, frames, platform)?;
+    let page = html(meta_text, title, frames, platform)?;
     crate::output::write_atomic(&dir.join(VIEW_HTML), page.as_bytes()).context("writing view.html")
 }
 
@@ -580,8 +605,7 @@ pub fn write_from_dir(dir: &Path) -> Result<()> {
     })?;
     let not_meta =
         |e: serde_json::Error| usage(format!("{}: not the view metadata of a run: {e}", meta_path.display()));
-    let meta_value: Value = serde_json::from_str(&meta_text).map_err(not_meta)?;
-    let meta: Meta = serde_json::from_value(meta_value.clone()).map_err(not_meta)?;
+    let meta: Meta = serde_json::from_str(&meta_text).map_err(not_meta)?;
     crate::output::check_output_path(&dir.join(VIEW_HTML), "RUN_DIR")?;
 
     let table = Table::read(&ts_path)?;
@@ -597,7 +621,7 @@ pub fn write_from_dir(dir: &Path) -> Result<()> {
         frames.push_row(&row);
     }
     let platform = platform_from_dir(dir, frames.stride())?;
-    write_html(dir, &meta_value, &frames, platform.as_ref())
+    write_html(dir, &meta_text, &meta.title, &frames, platform.as_ref())
 }
 
 /// The platform frames of `dir/platform.csv`, with the preset that cueing.json names.
@@ -679,7 +703,7 @@ pub fn draw_run_view(
     };
     let meta = Meta::of_run(loaded, params, profile, frames.s_range());
     let mut drawn = Drawn::default();
-    let meta_value = draw_meta(&mut drawn, dir, &meta)?;
+    let meta_text = draw_meta(&mut drawn, dir, &meta)?;
     let platform = match cued {
         Some(c) => {
             let mut p = PlatformFrames::of_hexapod(&c.platform, &c.hexapod, frames.stride());
@@ -690,22 +714,35 @@ pub fn draw_run_view(
         }
         None => None,
     };
-    drawn.add(dir.join(VIEW_HTML), html(&meta_value, frames, platform.as_ref())?);
+    drawn.add(dir.join(VIEW_HTML), html(&meta_text, &meta.title, frames, platform.as_ref())?);
     Ok(drawn)
 }
 
-/// view-meta.json of `meta` into `dir`, added to `drawn`; returns its value, which parsing its text gives
-/// (serde_json's `float_roundtrip` reads back every number's bits).
-fn draw_meta(drawn: &mut Drawn, dir: &Path, meta: &Meta) -> Result<Value> {
+/// view-meta.json of `meta` into `dir`, added to `drawn`; returns its text.
+fn draw_meta(drawn: &mut Drawn, dir: &Path, meta: &Meta) -> Result<String> {
     let mut text = serde_json::to_string_pretty(meta)?;
     text.push('\n');
-    drawn.add(dir.join(VIEW_META), text);
-    Ok(serde_json::to_value(meta)?)
+    drawn.add(dir.join(VIEW_META), text.clone());
+    Ok(text)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Strings with spaces, escaped quotes and backslashes, newlines and non-ASCII keep every byte;
+    /// the whitespace between tokens goes, as serde_json's compact writer leaves it out.
+    #[test]
+    fn compacting_pretty_json_gives_the_compact_json() {
+        let value = json!({
+            "title": "a \"quoted\" run \\ with\tspaces\nand lines </script>",
+            "empty": {}, "none": [], "nested": [[1.5, -2e-7, {"k": " v "}], "\\", "\\\""],
+            "ümlaut key": "ß ∆", "numbers": [0.1, 1e300, -0.0, 12345678901234567890u64],
+            "flag": true, "nothing": null,
+        });
+        let pretty = serde_json::to_string_pretty(&value).unwrap() + "\n";
+        assert_eq!(compact_json(&pretty), serde_json::to_string(&value).unwrap());
+    }
 
     #[test]
     fn equivalent_box_recovers_the_sides_of_a_box() {
