@@ -22,6 +22,47 @@ pub fn write_number(out: &mut String, v: f64) {
     }
 }
 
+/// Bytes [`put_number`] may write from where it starts: the longest number (24 bytes) and the slack
+/// its fixed-size copies reach past it.
+pub const NUMBER_ROOM: usize = 32;
+
+/// [`write_number`] into `line` from `at`, which has [`NUMBER_ROOM`] bytes from there; returns
+/// where the number ends. `scratch` holds the rare number not written plain (see
+/// [`write_number`]'s range) on its way. Where a `String` grows by a call to `memcpy` a number,
+/// this copies the text in two fixed-size moves that overlap, as a timeseries row of 54 numbers is
+/// written 30 000 times in a default run.
+#[inline]
+pub fn put_number(line: &mut [u8], at: usize, v: f64, scratch: &mut String) -> usize {
+    let room = &mut line[at..at + NUMBER_ROOM];
+    let length = if (1e-4..1e15).contains(&v.abs()) {
+        let mut buffer = zmij::Buffer::new();
+        let shortest = buffer.format_finite(v);
+        put_short(room, shortest.strip_suffix(".0").unwrap_or(shortest).as_bytes())
+    } else {
+        scratch.clear();
+        write_number_outside_plain(scratch, v);
+        put_short(room, scratch.as_bytes())
+    };
+    at + length
+}
+
+/// Copies `text` (at most 24 bytes) to the start of `room`: its first and last eight or sixteen
+/// bytes, which overlap, or byte by byte under eight. Returns its length.
+#[inline(always)]
+fn put_short(room: &mut [u8], text: &[u8]) -> usize {
+    let n = text.len();
+    if n >= 16 {
+        room[..16].copy_from_slice(&text[..16]);
+        room[n - 16..n].copy_from_slice(&text[n - 16..]);
+    } else if n >= 8 {
+        room[..8].copy_from_slice(&text[..8]);
+        room[n - 8..n].copy_from_slice(&text[n - 8..]);
+    } else {
+        room[..n].copy_from_slice(text);
+    }
+    n
+}
+
 /// [`write_number`] of zero, a value not finite, or one whose magnitude is outside 1e-4..1e15.
 #[inline(never)]
 fn write_number_outside_plain(out: &mut String, v: f64) {
@@ -140,6 +181,40 @@ mod tests {
         let mut s = String::new();
         write_number(&mut s, v);
         s
+    }
+
+    /// What [`put_number`] writes, and that it wrote nothing past the room it was given.
+    fn put(v: f64) -> String {
+        let mut line = vec![b'#'; 3 + NUMBER_ROOM + 5];
+        let mut scratch = String::new();
+        let end = put_number(&mut line, 3, v, &mut scratch);
+        assert!(line[..3].iter().chain(&line[3 + NUMBER_ROOM..]).all(|&b| b == b'#'), "{v:?}");
+        String::from_utf8(line[3..end].to_vec()).unwrap()
+    }
+
+    /// Every length a number takes (1 to 24 bytes) and every layout: the same text as
+    /// [`write_number`], which the tests below hold to the standard library's.
+    #[test]
+    fn put_number_writes_what_write_number_writes() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut lengths = std::collections::BTreeSet::new();
+        let fixed = [0.0, -0.0, 1.0, -7.0, 0.5, 1e-4, 1.5e-5, -2.5e-7, 1e15, 3e20, f64::MAX, 5e-324];
+        let drawn = (0..100_000).map(|_| {
+            let digits = 10f64.powi(rng.random_range(0..17));
+            let v = (rng.random_range(-1.0..1.0) * digits).round() / digits
+                * 10f64.powi(rng.random_range(-9..18));
+            if rng.random_bool(0.1) {
+                f64::from_bits(rng.random::<u64>())
+            } else {
+                v
+            }
+        });
+        for v in fixed.into_iter().chain([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]).chain(drawn) {
+            let text = put(v);
+            assert_eq!(text, ours(v), "{v:?}");
+            lengths.insert(text.len());
+        }
+        assert_eq!(lengths, (1..=24).collect(), "every length from 1 to 24 bytes");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use anyhow::{anyhow, Context, Result};
 use scenario::columns::{PER_WHEEL, SEAT_CHANNELS, WHEEL_START};
 use scenario::SampleSink;
 
-use crate::number::write_number;
+use crate::number::{put_number, NUMBER_ROOM};
 use crate::output::{AtomicFile, Drawn};
 use crate::plot::{render_svg, thin_columns, Chart, Envelope, Series};
 use crate::table::Table;
@@ -22,31 +22,39 @@ pub trait RowFile: Send + 'static {
     fn write_row(&mut self, row: &[f64]) -> Result<()>;
     /// Finishes the file and moves it into place (see [`AtomicFile`]).
     fn commit(self: Box<Self>) -> Result<()>;
+    /// Appends rows already made text by [`RowText`], where the file is text.
+    fn write_text(&mut self, _text: &[u8]) -> Result<()> {
+        Err(anyhow!("the timeseries file is not text"))
+    }
 }
 
 /// timeseries.csv. Numbers are the shortest that read back to the exact `f64` values
-/// ([`write_number`]), so the file is identical between runs.
+/// ([`crate::number::write_number`]), so the file is identical between runs.
 pub struct CsvRows {
     file: AtomicFile,
-    line: String,
+    line: RowText,
 }
 
 impl CsvRows {
     pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
         let mut file = AtomicFile::create(path)?;
         writeln!(file, "{}", columns.join(",")).context("writing timeseries.csv")?;
-        Ok(Self { file, line: String::with_capacity(32 * columns.len()) })
+        Ok(Self { file, line: RowText::new(columns.len()) })
     }
 }
 
 impl RowFile for CsvRows {
     fn write_row(&mut self, row: &[f64]) -> Result<()> {
-        format_row(&mut self.line, row);
-        self.file.write_all(self.line.as_bytes()).context("writing timeseries.csv")
+        let line = self.line.of(row);
+        self.file.write_all(line).context("writing timeseries.csv")
     }
 
     fn commit(self: Box<Self>) -> Result<()> {
         self.file.commit()
+    }
+
+    fn write_text(&mut self, text: &[u8]) -> Result<()> {
+        self.file.write_all(text).context("writing timeseries.csv")
     }
 }
 
@@ -64,7 +72,9 @@ impl RowFile for crate::parquet::ParquetTimeseriesWriter {
 /// through a bounded queue, so the text (or the columns) are made on the other core while the
 /// model steps. The batches go round a fixed set of buffers (the writer hands each back once
 /// written), so the stepping loop allocates nothing, and a writer that falls behind holds the
-/// model back instead of filling memory.
+/// model back instead of filling memory. A CSV writer that falls behind has the text of the next
+/// batch made here instead (a batch's text costs about what stepping it does), so neither core
+/// waits for the other, whichever of the two is the faster; the file is the same bytes.
 pub struct Timeseries {
     width: usize,
     /// Rows not yet handed to the writer, row after row.
@@ -72,11 +82,17 @@ pub struct Timeseries {
     to_writer: Option<SyncSender<ToWriter>>,
     written: Receiver<Vec<f64>>,
     writer: Option<JoinHandle<Result<()>>>,
+    /// For a CSV file: the lines, and the text buffers the writer hands back once written.
+    text_here: Option<(RowText, Receiver<Vec<u8>>)>,
+    /// Batches whose text was made on this thread.
+    batches_made_here: usize,
 }
 
 /// What the writer thread is handed.
 enum ToWriter {
     Rows(Vec<f64>),
+    /// Rows already made text, the lines end to end.
+    Text(Vec<u8>),
     /// The run is complete: finish the file and move it into place. A writer whose queue closes
     /// without this drops its file, temporary and all.
     Commit,
@@ -88,6 +104,9 @@ const BATCH_ROWS: usize = 512;
 /// Batches in circulation: one being filled, one being written, one queued between.
 const BATCHES: usize = 3;
 
+/// Text buffers in circulation, each a batch's lines: one being filled, one queued or written.
+const TEXTS: usize = 2;
+
 impl Timeseries {
     /// The run's timeseries in `format` under `out`, with a header of `columns`.
     pub fn create(out: &Path, format: Format, columns: &[String]) -> Result<Self> {
@@ -98,15 +117,23 @@ impl Timeseries {
                 columns,
             )?),
         };
-        Self::on_thread(file, columns.len())
+        Self::on_thread(file, columns.len(), format == Format::Csv)
     }
 
-    fn on_thread(mut file: Box<dyn RowFile>, width: usize) -> Result<Self> {
-        let (to_writer, queued) = sync_channel::<ToWriter>(BATCHES + 1);
+    fn on_thread(mut file: Box<dyn RowFile>, width: usize, is_text: bool) -> Result<Self> {
+        let (to_writer, queued) = sync_channel::<ToWriter>(BATCHES + TEXTS + 1);
         let (hand_back, written) = sync_channel::<Vec<f64>>(BATCHES);
         for _ in 1..BATCHES {
             hand_back.send(Vec::with_capacity(BATCH_ROWS * width)).expect("the receiver is alive");
         }
+        let (text_back, texts_written) = sync_channel::<Vec<u8>>(TEXTS);
+        let text_here = is_text.then(|| {
+            for _ in 0..TEXTS {
+                let room = BATCH_ROWS * RowText::longest_line(width);
+                text_back.send(Vec::with_capacity(room)).expect("the receiver is alive");
+            }
+            (RowText::new(width), texts_written)
+        });
         let writer = std::thread::Builder::new()
             .name("timeseries".into())
             .spawn(move || -> Result<()> {
@@ -120,6 +147,11 @@ impl Timeseries {
                             // the run may have ended (an error) and stopped taking buffers back
                             let _ = hand_back.send(batch);
                         }
+                        ToWriter::Text(mut text) => {
+                            file.write_text(&text)?;
+                            text.clear();
+                            let _ = text_back.send(text);
+                        }
                         ToWriter::Commit => return file.commit(),
                     }
                 }
@@ -132,6 +164,8 @@ impl Timeseries {
             to_writer: Some(to_writer),
             written,
             writer: Some(writer),
+            text_here,
+            batches_made_here: 0,
         })
     }
 
@@ -146,11 +180,28 @@ impl Timeseries {
     }
 
     fn hand_over(&mut self) -> Result<()> {
-        let delivered = match (&self.to_writer, self.written.recv()) {
-            (Some(to_writer), Ok(empty)) => {
-                let full = std::mem::replace(&mut self.batch, empty);
-                to_writer.send(ToWriter::Rows(full)).is_ok()
+        // no batch free means the writer has one in hand and one queued: it is behind
+        let free = self.written.try_recv().ok();
+        let text = match (&free, &self.text_here) {
+            (None, Some((_, texts))) => texts.try_recv().ok(),
+            _ => None,
+        };
+        let delivered = match (&self.to_writer, free, text, &mut self.text_here) {
+            (Some(to_writer), None, Some(mut text), Some((lines, _))) => {
+                for row in self.batch.chunks_exact(self.width) {
+                    text.extend_from_slice(lines.of(row));
+                }
+                self.batch.clear();
+                self.batches_made_here += 1;
+                to_writer.send(ToWriter::Text(text)).is_ok()
             }
+            (Some(to_writer), free, _, _) => match free.map_or_else(|| self.written.recv(), Ok) {
+                Ok(empty) => {
+                    let full = std::mem::replace(&mut self.batch, empty);
+                    to_writer.send(ToWriter::Rows(full)).is_ok()
+                }
+                Err(_) => false,
+            },
             _ => false,
         };
         if delivered {
@@ -191,21 +242,48 @@ impl Drop for Timeseries {
     }
 }
 
-/// One line of timeseries.csv; contact columns are written as 0/1.
-fn format_row(line: &mut String, row: &[f64]) {
-    line.clear();
-    for (j, v) in row.iter().enumerate() {
-        if j > 0 {
-            line.push(',');
-        }
-        let is_contact = j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 2;
-        if is_contact {
-            line.push(if *v != 0.0 { '1' } else { '0' });
-        } else {
-            write_number(line, *v);
+/// The lines of timeseries.csv, each made in one buffer with room for its longest.
+struct RowText {
+    /// Room for a row of numbers ([`put_number`]), each with its comma, and the newline.
+    line: Vec<u8>,
+    /// Per column: whether it is a wheel's contact, written as 0/1.
+    is_contact: Vec<bool>,
+    scratch: String,
+}
+
+impl RowText {
+    /// Bytes in the longest line of `width` columns: numbers of 24 bytes, the commas and the
+    /// newline.
+    fn longest_line(width: usize) -> usize {
+        25 * width
+    }
+
+    fn new(width: usize) -> Self {
+        Self {
+            line: vec![0; width * (NUMBER_ROOM + 1) + 1],
+            is_contact: (0..width).map(|j| j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 2).collect(),
+            scratch: String::new(),
         }
     }
-    line.push('\n');
+
+    /// The line of `row` (as many values as the columns), newline and all.
+    fn of(&mut self, row: &[f64]) -> &[u8] {
+        let mut at = 0;
+        for (j, (&v, &is_contact)) in row.iter().zip(&self.is_contact).enumerate() {
+            if j > 0 {
+                self.line[at] = b',';
+                at += 1;
+            }
+            if is_contact {
+                self.line[at] = if v != 0.0 { b'1' } else { b'0' };
+                at += 1;
+            } else {
+                at = put_number(&mut self.line, at, v, &mut self.scratch);
+            }
+        }
+        self.line[at] = b'\n';
+        &self.line[..at + 1]
+    }
 }
 
 /// The timeseries file of a run.
@@ -356,5 +434,46 @@ impl PlotRecorder {
         ];
         drawn.add(dir.join("wheels.svg"), render_svg(&wheels, 1000, 320)?);
         Ok(drawn)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Rows handed over far faster than their text is made: this thread makes the text of some
+    /// batches itself, and the file is the header and every row's line in order, as one thread
+    /// writing them all makes it (the lines' own text is held to the standard library's by
+    /// `number`'s tests).
+    #[test]
+    fn a_writer_behind_has_batches_made_text_here_and_the_file_keeps_its_rows_in_order() {
+        let dir = tempfile::tempdir().unwrap();
+        let width = WHEEL_START + 2 * PER_WHEEL;
+        let columns: Vec<String> = (0..width).map(|j| format!("c{j}")).collect();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let rows: Vec<Vec<f64>> = (0..40 * BATCH_ROWS + 17)
+            .map(|_| {
+                (0..width)
+                    .map(|_| rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-6..7)))
+                    .collect()
+            })
+            .collect();
+        let mut timeseries = Timeseries::create(dir.path(), Format::Csv, &columns).unwrap();
+        for row in &rows {
+            timeseries.write_row(row).unwrap();
+        }
+        let made_here = timeseries.batches_made_here;
+        timeseries.commit().unwrap();
+
+        let mut expected = columns.join(",") + "\n";
+        let mut lines = RowText::new(width);
+        for row in &rows {
+            expected.push_str(std::str::from_utf8(lines.of(row)).unwrap());
+        }
+        let written = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
+        assert!(written == expected, "the file differs from its rows' lines in order");
+        assert!(made_here > 0, "the writer kept up with rows handed over as fast as they can be");
+        assert!(made_here < 40, "every batch was made here: {made_here}");
     }
 }
