@@ -391,18 +391,37 @@ impl Frames {
         (lo as f64, hi as f64)
     }
 
-    fn to_json(&self) -> Value {
-        let mut channels = serde_json::Map::new();
-        for ((name, _), values) in self.picked.iter().zip(&self.values) {
-            channels.insert(name.clone(), json!(base64_f32(values)));
+    /// The frames' JSON: `{"channels":{name: base64, ...},"count":..,"wheels":[..]}`, keys in
+    /// order as serde_json writes a map, each channel's base64 written straight in (its alphabet
+    /// needs no escaping) rather than scanned again as a JSON string.
+    fn json_text(&self) -> Result<String> {
+        let mut channels: Vec<(&str, &[f32])> = self
+            .picked
+            .iter()
+            .zip(&self.values)
+            .map(|((name, _), values)| (name.as_str(), &values[..]))
+            .collect();
+        channels.push(("driver_az_min", &self.az_min));
+        channels.push(("driver_az_max", &self.az_max));
+        channels.sort_by(|a, b| a.0.cmp(b.0));
+        let base64_length: usize = channels.iter().map(|(_, values)| 4 * values.len()).sum::<usize>() * 4 / 3;
+        let mut out = String::with_capacity(base64_length + 64 * channels.len());
+        out.push_str("{\"channels\":{");
+        for (k, (name, values)) in channels.iter().enumerate() {
+            if k > 0 {
+                out.push(',');
+            }
+            out.push_str(&serde_json::to_string(name)?);
+            out.push_str(":\"");
+            push_base64_f32(&mut out, values);
+            out.push('"');
         }
-        channels.insert("driver_az_min".into(), json!(base64_f32(&self.az_min)));
-        channels.insert("driver_az_max".into(), json!(base64_f32(&self.az_max)));
-        json!({
-            "count": self.len(),
-            "wheels": self.wheels,
-            "channels": channels,
-        })
+        out.push_str("},\"count\":");
+        out.push_str(&self.len().to_string());
+        out.push_str(",\"wheels\":");
+        out.push_str(&serde_json::to_string(&self.wheels)?);
+        out.push('}');
+        Ok(out)
     }
 }
 
@@ -471,6 +490,13 @@ impl PlatformFrames {
 
 /// Standard base64 (RFC 4648, padded) of the little-endian bytes of `values`.
 pub fn base64_f32(values: &[f32]) -> String {
+    let mut out = String::new();
+    push_base64_f32(&mut out, values);
+    out
+}
+
+/// [`base64_f32`] appended to `text`.
+fn push_base64_f32(text: &mut String, values: &[f32]) {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
     let mut out = Vec::with_capacity(bytes.len().div_ceil(3) * 4);
@@ -487,7 +513,7 @@ pub fn base64_f32(values: &[f32]) -> String {
         out.extend((0..4).map(|k| if k < kept { sextet(n, k as u32) } else { b'=' }));
     }
     // every byte is from the alphabet or '='
-    String::from_utf8(out).expect("base64 is ASCII")
+    text.push_str(std::str::from_utf8(&out).expect("base64 is ASCII"));
 }
 
 /// The page for the metadata and `frames` (and the platform, when the run was cued). `meta_text`
@@ -503,7 +529,7 @@ pub fn html(
     // platform file's name could hold one; escaped, it cannot close the script element that
     // carries the data
     let title = escape_html(title);
-    let frames = serde_json::to_string(&frames.to_json())?;
+    let frames = frames.json_text()?;
     let platform = serde_json::to_string(&platform.map(PlatformFrames::to_json))?.replace("</", "<\\/");
     let meta = compact_json(meta_text).replace("</", "<\\/");
     let data = format!("{{\"frames\":{frames},\"meta\":{meta},\"platform\":{platform}}}");
@@ -825,6 +851,16 @@ mod tests {
         assert_eq!(frames.az_max, vec![30.0, 9.81, 9.81]);
         assert_eq!(frames.az_min, vec![9.81, -5.0, 9.81]);
         assert_eq!(frames.wheels, vec!["L1"]);
+
+        // the page's JSON of the frames is what serde_json writes of them as a map
+        let mut channels = serde_json::Map::new();
+        for ((name, _), values) in frames.picked.iter().zip(&frames.values) {
+            channels.insert(name.clone(), json!(base64_f32(values)));
+        }
+        channels.insert("driver_az_min".into(), json!(base64_f32(&frames.az_min)));
+        channels.insert("driver_az_max".into(), json!(base64_f32(&frames.az_max)));
+        let as_map = json!({"count": frames.len(), "wheels": frames.wheels, "channels": channels});
+        assert_eq!(frames.json_text().unwrap(), serde_json::to_string(&as_map).unwrap());
     }
 
     #[test]
