@@ -262,7 +262,8 @@ impl RowText {
         Self {
             line: vec![0; width * (NUMBER_ROOM + 1) + 1],
             is_contact: (0..width).map(|j| j >= WHEEL_START && (j - WHEEL_START) % PER_WHEEL == 2).collect(),
-            scratch: String::new(),
+            // room for any number, so that a line made on the stepping thread allocates nothing
+            scratch: String::with_capacity(NUMBER_ROOM),
         }
     }
 
