@@ -442,29 +442,61 @@ impl PlotRecorder {
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
+    use std::sync::mpsc::{channel, Receiver};
 
-    /// Rows handed over far faster than their text is made: this thread makes the text of some
-    /// batches itself, and the file is the header and every row's line in order, as one thread
-    /// writing them all makes it (the lines' own text is held to the standard library's by
-    /// `number`'s tests).
+    /// timeseries.csv whose writer holds its first row until the test opens the gate: the writer
+    /// is then behind by as many batches as the test hands over meanwhile.
+    struct Gated {
+        csv: CsvRows,
+        gate: Option<Receiver<()>>,
+    }
+
+    impl RowFile for Gated {
+        fn write_row(&mut self, row: &[f64]) -> Result<()> {
+            if let Some(gate) = self.gate.take() {
+                gate.recv().ok();
+            }
+            self.csv.write_row(row)
+        }
+        fn commit(self: Box<Self>) -> Result<()> {
+            Box::new(self.csv).commit()
+        }
+        fn write_text(&mut self, text: &[u8]) -> Result<()> {
+            self.csv.write_text(text)
+        }
+    }
+
+    /// With the writer held on its first batch, the second goes to its queue and this thread makes
+    /// the text of the third and fourth (both text buffers); the file is the header and every
+    /// row's line in order, as one thread writing them all makes it (the lines' own text is held
+    /// to the standard library's by `number`'s tests).
     #[test]
     fn a_writer_behind_has_batches_made_text_here_and_the_file_keeps_its_rows_in_order() {
         let dir = tempfile::tempdir().unwrap();
         let width = WHEEL_START + 2 * PER_WHEEL;
         let columns: Vec<String> = (0..width).map(|j| format!("c{j}")).collect();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let rows: Vec<Vec<f64>> = (0..40 * BATCH_ROWS + 17)
+        let rows: Vec<Vec<f64>> = (0..12 * BATCH_ROWS + 17)
             .map(|_| {
                 (0..width)
                     .map(|_| rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-6..7)))
                     .collect()
             })
             .collect();
-        let mut timeseries = Timeseries::create(dir.path(), Format::Csv, &columns).unwrap();
-        for row in &rows {
+        let path = dir.path().join("timeseries.csv");
+        let (open, gate) = channel();
+        let csv = CsvRows::create(&path, &columns).unwrap();
+        let mut timeseries =
+            Timeseries::on_thread(Box::new(Gated { csv, gate: Some(gate) }), width, true).unwrap();
+        let held = 4 * BATCH_ROWS;
+        for row in &rows[..held] {
             timeseries.write_row(row).unwrap();
         }
-        let made_here = timeseries.batches_made_here;
+        assert_eq!(timeseries.batches_made_here, 2, "the third and fourth batches were made here");
+        open.send(()).unwrap();
+        for row in &rows[held..] {
+            timeseries.write_row(row).unwrap();
+        }
         timeseries.commit().unwrap();
 
         let mut expected = columns.join(",") + "\n";
@@ -472,9 +504,7 @@ mod tests {
         for row in &rows {
             expected.push_str(std::str::from_utf8(lines.of(row)).unwrap());
         }
-        let written = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
+        let written = std::fs::read_to_string(&path).unwrap();
         assert!(written == expected, "the file differs from its rows' lines in order");
-        assert!(made_here > 0, "the writer kept up with rows handed over as fast as they can be");
-        assert!(made_here < 40, "every batch was made here: {made_here}");
     }
 }
