@@ -231,14 +231,15 @@ fn render_on<DB: DrawingBackend>(backend: DB, charts: &[Chart]) -> Result<()> {
 struct Polylines<'a> {
     svg: SVGBackend<'a>,
     /// Each polyline's `points` attribute, in the order drawn.
-    points: &'a mut Vec<String>,
+    points: &'a mut Vec<Vec<u8>>,
 }
 
 impl Polylines<'_> {
-    /// `svg` with every polyline's empty `points` attribute, in order, the text of `points`.
-    fn fill_in(svg: &str, points: &[String]) -> String {
+    /// `svg` with every polyline's empty `points` attribute, in order, the text of `points` (ASCII,
+    /// as [`push_point`] writes it).
+    fn fill_in(svg: &str, points: &[Vec<u8>]) -> String {
         const EMPTY_POINTS: &str = "points=\"\"";
-        let mut out = String::with_capacity(svg.len() + points.iter().map(String::len).sum::<usize>());
+        let mut out = String::with_capacity(svg.len() + points.iter().map(Vec::len).sum::<usize>());
         let mut rest = svg;
         let mut points = points.iter();
         while let Some(at) = rest.find("<polyline ") {
@@ -246,7 +247,7 @@ impl Polylines<'_> {
             let Some(text) = points.next() else { break };
             let value = at + empty + EMPTY_POINTS.len() - 1;
             out.push_str(&rest[..value]);
-            out.push_str(text);
+            out.push_str(std::str::from_utf8(text).expect("a polyline's points are ASCII"));
             rest = &rest[value..];
         }
         out.push_str(rest);
@@ -254,24 +255,47 @@ impl Polylines<'_> {
     }
 }
 
-/// `v` as `{}` writes it.
-fn push_integer(out: &mut String, v: i32) {
-    let mut digits = [0u8; 11];
+/// The point `x,y ` of a polyline's `points`, as `{x},{y} ` writes it, appended to `out`.
+fn push_point(out: &mut Vec<u8>, (x, y): BackendCoord) {
+    let (mut xs, mut ys) = ([0u8; 11], [0u8; 11]);
+    let (at_x, at_y) = (integer_text(&mut xs, x), integer_text(&mut ys, y));
+    let mut point = [0u8; 24];
+    let (nx, ny) = (xs.len() - at_x, ys.len() - at_y);
+    point[..nx].copy_from_slice(&xs[at_x..]);
+    point[nx] = b',';
+    point[nx + 1..nx + 1 + ny].copy_from_slice(&ys[at_y..]);
+    point[nx + 1 + ny] = b' ';
+    out.extend_from_slice(&point[..nx + ny + 2]);
+}
+
+/// `v`'s decimal digits (and sign) at the end of `digits`, two at a time; returns where they start.
+fn integer_text(digits: &mut [u8; 11], v: i32) -> usize {
+    const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+        2021222324252627282930313233343536373839\
+        4041424344454647484950515253545556575859\
+        6061626364656667686970717273747576777879\
+        8081828384858687888990919293949596979899";
     let mut magnitude = v.unsigned_abs();
     let mut at = digits.len();
-    loop {
+    while magnitude >= 100 {
+        let pair = 2 * (magnitude % 100) as usize;
+        magnitude /= 100;
+        at -= 2;
+        digits[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
+    if magnitude >= 10 {
+        let pair = 2 * magnitude as usize;
+        at -= 2;
+        digits[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    } else {
         at -= 1;
-        digits[at] = b'0' + (magnitude % 10) as u8;
-        magnitude /= 10;
-        if magnitude == 0 {
-            break;
-        }
+        digits[at] = b'0' + magnitude as u8;
     }
     if v < 0 {
         at -= 1;
         digits[at] = b'-';
     }
-    out.extend(digits[at..].iter().map(|&b| char::from(b)));
+    at
 }
 
 impl DrawingBackend for Polylines<'_> {
@@ -319,12 +343,10 @@ impl DrawingBackend for Polylines<'_> {
         if style.color().alpha == 0.0 {
             return Ok(());
         }
-        let mut text = String::new();
-        for (x, y) in path {
-            push_integer(&mut text, x);
-            text.push(',');
-            push_integer(&mut text, y);
-            text.push(' ');
+        let path = path.into_iter();
+        let mut text = Vec::with_capacity(12 * path.size_hint().0);
+        for point in path {
+            push_point(&mut text, point);
         }
         self.points.push(text);
         self.svg.draw_path(std::iter::empty(), style)
@@ -619,10 +641,15 @@ mod tests {
         render_on(SVGBackend::with_string(&mut theirs, (900, 600)), &charts).unwrap();
         assert!(ours.matches("<polyline").count() >= 4, "the lines and the legend's");
         assert!(ours == theirs, "the documents differ");
-        for v in [0, 7, -7, 10, -10, 999, -1000, i32::MAX, i32::MIN] {
-            let mut text = String::new();
-            push_integer(&mut text, v);
-            assert_eq!(text, v.to_string());
+        let edges =
+            [99, 100, 9_999, 10_000, 999_999_999, 1_000_000_000, i32::MAX].into_iter().flat_map(|v| [v, -v]);
+        for v in (-20_000..=20_000).chain(edges).chain([i32::MIN]) {
+            let mut text = b"0,0 ".to_vec();
+            push_point(&mut text, (v, -v / 3));
+            assert_eq!(text, format!("0,0 {v},{} ", -v / 3).as_bytes());
+            let mut digits = [0u8; 11];
+            let at = integer_text(&mut digits, v);
+            assert_eq!(&digits[at..], v.to_string().as_bytes());
         }
     }
 
