@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use scenario::columns::SEAT_CHANNELS;
-use scenario::{Loaded, SampleSink, Session};
+use scenario::{ColumnRecorder, Loaded, SampleSink, Session};
 use serde_json::Value;
 
 use crate::error::usage;
@@ -244,26 +244,26 @@ fn joined<T>(job: std::thread::ScopedJoinHandle<'_, T>) -> T {
 const KEPT_VALUES: u64 = 1 << 24;
 
 /// The columns of a run its report reads ([`crate::report::reads_column`]) and its plots draw, every
-/// row, when the run is short enough: row after row in one array while the run steps (a row's
-/// values go into one place rather than one array each), turned into columns once it has ended.
-struct KeptRows(Option<(Vec<usize>, Vec<f64>)>);
+/// row, when the run is short enough.
+struct KeptRows(Option<(Vec<usize>, ColumnRecorder)>);
 
 impl KeptRows {
     fn new(columns: &[String], rows: u64, kept_values: u64) -> Self {
         let read: Vec<usize> = (0..columns.len())
             .filter(|&j| crate::report::reads_column(&columns[j]) || PlotRecorder::plots(columns, j))
             .collect();
-        let values = rows.saturating_mul(read.len() as u64);
-        Self((values <= kept_values).then(|| (read, Vec::with_capacity(values as usize))))
+        let keep = rows.saturating_mul(read.len() as u64) <= kept_values;
+        Self(keep.then(|| {
+            let recorder = ColumnRecorder::new(read.len(), rows as usize);
+            (read, recorder)
+        }))
     }
 
     fn into_table(self, headers: &[String]) -> Result<Option<crate::table::Table>> {
         self.0
-            .map(|(read, rows)| {
+            .map(|(read, kept)| {
                 let headers = read.iter().map(|&j| headers[j].clone()).collect();
-                let columns =
-                    (0..read.len()).map(|k| rows.iter().skip(k).step_by(read.len()).copied().collect());
-                crate::table::Table::from_columns("timeseries", headers, columns.collect())
+                crate::table::Table::from_columns("timeseries", headers, kept.columns)
             })
             .transpose()
     }
@@ -271,8 +271,10 @@ impl KeptRows {
 
 impl SampleSink for KeptRows {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
-        if let Some((read, rows)) = &mut self.0 {
-            rows.extend(read.iter().map(|&j| row[j]));
+        if let Some((read, kept)) = &mut self.0 {
+            for (&j, column) in read.iter().zip(&mut kept.columns) {
+                column.push(row[j]);
+            }
         }
         Ok(())
     }
