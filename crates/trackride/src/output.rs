@@ -1,6 +1,7 @@
 //! Output files that appear whole or not at all: written to a temporary file in the same folder,
 //! then renamed into place, so a failed or interrupted run never leaves a truncated result.
 
+use std::borrow::Cow;
 use std::fs::{self, File};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -104,18 +105,27 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
 /// Files made whole in memory and written later, together ([`Drawn::write`]): what a run draws
 /// while its summary is still being evaluated, and writes only once that has succeeded.
 #[derive(Debug, Default)]
-pub struct Drawn(Vec<(PathBuf, String)>);
+pub struct Drawn(Vec<(PathBuf, Vec<Cow<'static, str>>)>);
 
 impl Drawn {
     /// `contents`, to go to `path`.
     pub fn add(&mut self, path: PathBuf, contents: String) {
-        self.0.push((path, contents));
+        self.0.push((path, vec![Cow::Owned(contents)]));
+    }
+
+    /// The file whose contents are `parts` end to end, to go to `path`.
+    pub fn add_parts(&mut self, path: PathBuf, parts: Vec<Cow<'static, str>>) {
+        self.0.push((path, parts));
     }
 
     /// Writes every file atomically, in the order added.
     pub fn write(self) -> Result<()> {
-        for (path, contents) in self.0 {
-            write_atomic(&path, contents.as_bytes())?;
+        for (path, parts) in self.0 {
+            let mut file = AtomicFile::create(&path)?;
+            for part in &parts {
+                file.write_all(part.as_bytes())?;
+            }
+            file.commit()?;
         }
         Ok(())
     }

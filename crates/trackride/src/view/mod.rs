@@ -9,6 +9,7 @@
 //! writes the geometry to `view-meta.json`, so `trackride view RUN_DIR` ([`write_from_dir`]) can
 //! rebuild the page later from the folder's files alone.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -524,25 +525,41 @@ pub fn html(
     frames: &Frames,
     platform: Option<&PlatformFrames>,
 ) -> Result<String> {
-    // the object {"frames", "meta", "platform"}, written part by part. "</" cannot occur in the
-    // JSON of numbers, the columns' names and base64 (the frames), but the metadata's title or a
-    // platform file's name could hold one; escaped, it cannot close the script element that
-    // carries the data
+    Ok(html_parts(meta_text, title, frames, platform)?.concat())
+}
+
+/// [`html`] as the parts it is made of, end to end: the template's text and three.js as they are
+/// in the program, the rest made here, so that the page (1.5 MB for the default run) is written
+/// from them without being copied into one string first.
+pub fn html_parts(
+    meta_text: &str,
+    title: &str,
+    frames: &Frames,
+    platform: Option<&PlatformFrames>,
+) -> Result<Vec<Cow<'static, str>>> {
+    // the object {"frames", "meta", "platform"}. "</" cannot occur in the JSON of numbers, the
+    // columns' names and base64 (the frames), but the metadata's title or a platform file's name
+    // could hold one; escaped, it cannot close the script element that carries the data
     let title = escape_html(title);
-    let frames = frames.json_text()?;
     let platform = serde_json::to_string(&platform.map(PlatformFrames::to_json))?.replace("</", "<\\/");
-    let meta = compact_json(meta_text).replace("</", "<\\/");
-    let data = format!("{{\"frames\":{frames},\"meta\":{meta},\"platform\":{platform}}}");
-    let page = fill(
+    let data: Vec<Cow<'static, str>> = vec![
+        "{\"frames\":".into(),
+        frames.json_text()?.into(),
+        ",\"meta\":".into(),
+        compact_json(meta_text).replace("</", "<\\/").into(),
+        ",\"platform\":".into(),
+        platform.into(),
+        "}".into(),
+    ];
+    Ok(fill_parts(
         TEMPLATE,
-        &[
-            ("TITLE", &title),
-            ("THREE_VERSION", THREE_VERSION),
-            ("VIEW_DATA", &data),
-            ("THREE_MODULE", THREE_MODULE),
+        vec![
+            ("TITLE", vec![title.into()]),
+            ("THREE_VERSION", vec![THREE_VERSION.into()]),
+            ("VIEW_DATA", data),
+            ("THREE_MODULE", vec![THREE_MODULE.into()]),
         ],
-    );
-    Ok(page)
+    ))
 }
 
 /// `json` (valid JSON text) without the whitespace between its tokens: what `serde_json::to_string`
@@ -565,8 +582,16 @@ fn compact_json(json: &str) -> String {
 }
 
 /// `template` with every `{{KEY}}` of `values` replaced; the inserted text is not searched again.
-fn fill(template: &str, values: &[(&str, &str)]) -> String {
-    let mut out = String::with_capacity(template.len() + values.iter().map(|(_, v)| v.len()).sum::<usize>());
+#[cfg(test)]
+fn fill(template: &'static str, values: &[(&str, &str)]) -> String {
+    let values = values.iter().map(|(k, v)| (*k, vec![Cow::Owned(v.to_string())])).collect();
+    fill_parts(template, values).concat()
+}
+
+/// [`fill`] as parts: the template's own text between the keys, and each key's parts where it
+/// stands (a key standing twice has its parts twice).
+fn fill_parts(template: &'static str, values: Vec<(&str, Vec<Cow<'static, str>>)>) -> Vec<Cow<'static, str>> {
+    let mut out = Vec::new();
     let mut rest = template;
     while let Some(open) = rest.find("{{") {
         let key_and_rest = &rest[open + 2..];
@@ -575,17 +600,17 @@ fn fill(template: &str, values: &[(&str, &str)]) -> String {
         });
         match found {
             Some((close, value)) => {
-                out.push_str(&rest[..open]);
-                out.push_str(value);
+                out.push(Cow::Borrowed(&rest[..open]));
+                out.extend(value.iter().cloned());
                 rest = &key_and_rest[close + 2..];
             }
             None => {
-                out.push_str(&rest[..open + 2]);
+                out.push(Cow::Borrowed(&rest[..open + 2]));
                 rest = key_and_rest;
             }
         }
     }
-    out.push_str(rest);
+    out.push(Cow::Borrowed(rest));
     out
 }
 
@@ -729,7 +754,8 @@ pub fn draw_run_view(
     };
     let meta = Meta::of_run(loaded, params, profile, frames.s_range());
     let mut drawn = Drawn::default();
-    let meta_text = draw_meta(&mut drawn, dir, &meta)?;
+    let mut meta_text = serde_json::to_string_pretty(&meta)?;
+    meta_text.push('\n');
     let platform = match cued {
         Some(c) => {
             let mut p = PlatformFrames::of_hexapod(&c.platform, &c.hexapod, frames.stride());
@@ -740,16 +766,10 @@ pub fn draw_run_view(
         }
         None => None,
     };
-    drawn.add(dir.join(VIEW_HTML), html(&meta_text, &meta.title, frames, platform.as_ref())?);
+    let page = html_parts(&meta_text, &meta.title, frames, platform.as_ref())?;
+    drawn.add(dir.join(VIEW_META), meta_text);
+    drawn.add_parts(dir.join(VIEW_HTML), page);
     Ok(drawn)
-}
-
-/// view-meta.json of `meta` into `dir`, added to `drawn`; returns its text.
-fn draw_meta(drawn: &mut Drawn, dir: &Path, meta: &Meta) -> Result<String> {
-    let mut text = serde_json::to_string_pretty(meta)?;
-    text.push('\n');
-    drawn.add(dir.join(VIEW_META), text.clone());
-    Ok(text)
 }
 
 #[cfg(test)]
