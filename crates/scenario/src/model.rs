@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use serde_json::Value;
 use vehicle::{
-    DriverInput, Event, Manoeuvre, Simulation, SpeedProfile, StepSettings, VehicleError, VehicleParams,
+    BeltsAtRest, DriverInput, Event, Manoeuvre, Simulation, SpeedProfile, StepSettings, VehicleError,
+    VehicleParams,
 };
 
 use crate::columns::{self, PER_WHEEL, WHEEL_START};
@@ -19,9 +20,9 @@ use crate::{Error, Result};
 /// refuses (a parameter, a step, a terrain file line) is a usage error naming the key.
 pub fn build(loaded: &Loaded) -> Result<Box<dyn Ride>> {
     let params = vehicle_params(loaded)?;
-    let course = crate::course::course(loaded, params.track.gauge)?;
+    let (course, at_rest) = course_and_belts_at_rest(loaded, &params)?;
     let profile = course.profile.clone();
-    let sim = simulation_on(loaded, &params, course)?;
+    let sim = simulation_on(loaded, &params, course, at_rest)?;
     let aim = aim(&loaded.scenario, params.hull.com);
     Ok(Box::new(VehicleRide::new(sim, params, profile).with_aim(aim)))
 }
@@ -42,34 +43,64 @@ pub fn aim(sc: &Scenario, com: [f64; 3]) -> (f64, f64) {
 /// (the live mode drives the same model).
 pub fn simulation(loaded: &Loaded) -> Result<(Simulation, VehicleParams)> {
     let params = vehicle_params(loaded)?;
-    let course = crate::course::course(loaded, params.track.gauge)?;
-    Ok((simulation_on(loaded, &params, course)?, params))
+    let (course, at_rest) = course_and_belts_at_rest(loaded, &params)?;
+    Ok((simulation_on(loaded, &params, course, at_rest)?, params))
 }
 
-/// The simulation of `params` on `course` as the scenario drives it.
+/// The step settings a scenario asks for.
+fn step_settings(sc: &Scenario) -> StepSettings {
+    StepSettings {
+        shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
+        ground_run_contact: sc.vehicle.ground_run_contact.unwrap_or(true),
+        ..StepSettings::new(sc.dt)
+    }
+}
+
+/// The scenario's course, and the belts of `params` at rest on level ground found beside it on a
+/// thread of its own where the machine has another core: the two share nothing, and both come
+/// before the model's own build can start (about 10 M instructions each for the default run, the
+/// course's on this thread). `None` where it is left to the simulation's build: one core, or a
+/// step the build refuses before it would look for it.
+fn course_and_belts_at_rest(
+    loaded: &Loaded,
+    params: &VehicleParams,
+) -> Result<(crate::course::Course, Option<std::result::Result<BeltsAtRest, VehicleError>>)> {
+    let settings = step_settings(&loaded.scenario);
+    let step_taken = (vehicle::MIN_STEP..=vehicle::MAX_STEP).contains(&settings.dt);
+    if !step_taken || std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+        return Ok((crate::course::course(loaded, params.track.gauge)?, None));
+    }
+    std::thread::scope(|scope| {
+        let level = scope.spawn(|| BeltsAtRest::on_level_ground(params, &settings));
+        let course = crate::course::course(loaded, params.track.gauge);
+        let at_rest = level.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        Ok((course?, Some(at_rest)))
+    })
+}
+
+/// The simulation of `params` on `course` as the scenario drives it; `at_rest`: see
+/// [`Simulation::with_settings_at_rest`].
 fn simulation_on(
     loaded: &Loaded,
     params: &VehicleParams,
     course: crate::course::Course,
+    at_rest: Option<std::result::Result<BeltsAtRest, VehicleError>>,
 ) -> Result<Simulation> {
     let name = &loaded.name;
     let sc = &loaded.scenario;
-    let settings = StepSettings {
-        shoe_excitation: sc.vehicle.shoe_excitation.unwrap_or(true),
-        ground_run_contact: sc.vehicle.ground_run_contact.unwrap_or(true),
-        ..StepSettings::new(sc.dt)
-    };
+    let settings = step_settings(sc);
     let mut drive = manoeuvre(sc);
     // On an OpenCRG road the vehicle follows the road's reference line.
     if let Some(curvature) = course.curvature {
         drive.curvature = curvature;
     }
-    let sim = Simulation::with_settings(
+    let sim = Simulation::with_settings_at_rest(
         params.clone(),
         course.profile,
         drive,
         events(sc, params.hull.com),
         settings,
+        at_rest,
     )
     .map_err(|e| Error::invalid(describe_build_error(name, &e)))?;
     Ok(sim)

@@ -90,4 +90,6 @@ pub use running_gear::{
     DamperParams, HullWheelParams, RoadWheelStationParams, SprocketParams, StopParams, TensionerParams,
     TrackEnd, TrackParams,
 };
-pub use simulation::{Integrator, Sample, Simulation, StepSettings, WheelSample, MAX_STEP, MIN_STEP};
+pub use simulation::{
+    BeltsAtRest, Integrator, Sample, Simulation, StepSettings, WheelSample, MAX_STEP, MIN_STEP,
+};

@@ -527,3 +527,35 @@ fn one_sided_obstacles_load_the_hull_without_making_or_losing_energy() {
         "energy strayed by {finest} J beyond the step's first order (kinetic {kinetic} J)"
     );
 }
+
+/// The belts' rest found beforehand (as a scenario's build finds it beside the course) gives the
+/// simulation `with_settings` builds, the same samples a second over a half-round; an error found
+/// then is the build's error.
+#[test]
+fn belts_found_at_rest_beforehand_build_the_same_simulation() {
+    let v = m113_without_engine();
+    let settings = StepSettings::new(1e-3);
+    let build = |at_rest| {
+        let ground = half_round(&v, 3.0);
+        Simulation::with_settings_at_rest(
+            v.clone(),
+            ground,
+            Manoeuvre::constant(2.0),
+            Vec::new(),
+            settings,
+            at_rest,
+        )
+    };
+    let at_rest = BeltsAtRest::on_level_ground(&v, &settings).unwrap();
+    let (mut here, mut beforehand) = (build(None).unwrap(), build(Some(Ok(at_rest))).unwrap());
+    for _ in 0..1000 {
+        here.step().unwrap();
+        beforehand.step().unwrap();
+        assert_eq!(here.sample(), beforehand.sample());
+    }
+    assert_eq!(here.track_tension(), beforehand.track_tension());
+
+    let refused = VehicleError::InvalidParameter { field: "tensioner.preload".into(), reason: "test".into() };
+    let err = build(Some(Err(refused))).err().expect("the error found beforehand");
+    assert!(err.to_string().contains("tensioner.preload"), "{err}");
+}

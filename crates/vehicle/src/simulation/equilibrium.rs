@@ -21,29 +21,19 @@ const TOP_RUN_SETTLING_ROUNDS: usize = 6;
 /// converges in tens).
 const SVD_ITERATIONS: usize = 1000;
 
-impl Model {
-    /// Sets the static stability angles from the equilibrium `st` (with `rates` evaluated there):
-    /// the centre of mass `h` above the mean ground under the road wheels, tilted by atan(½ gauge / h)
-    /// in roll or atan(lever / h) in pitch (lever: the centre of mass to the nearer of the front
-    /// and rear hull wheels) it stands over the track's edge, beyond which the vehicle falls over.
-    pub(super) fn set_stability_angles(&mut self, st: &State, rates: &Rates) {
-        let n = self.n();
-        let ground = rates.ground_z[..n].iter().sum::<f64>() / n as f64;
-        let h = (st.pos.z - ground).max(1e-3);
-        let (front, rear) = (self.hull_wheels[0].point.x, self.hull_wheels[2].point.x);
-        let lever = front.abs().min(rear.abs()).max(1e-3);
-        self.stability = [(0.5 * self.track.gauge / h).atan(), (lever / h).atan()];
-        self.sin_stability = self.stability.map(f64::sin);
-    }
+/// Each belt's rest length (m, its offset from the loop's length) at rest on level ground with
+/// smooth shoes, where the tensioner holds its preload: what a model of the vehicle on any course
+/// takes as its belts' rest. It depends on the vehicle and the step settings alone, so it can be
+/// found before the course is made, or beside it ([`crate::Simulation::with_settings_at_rest`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeltsAtRest {
+    rest_offsets: [f64; 2],
+}
 
-    /// Sets each belt's rest length to its loop at rest on level ground (smooth shoes), where the
-    /// tensioner holds its preload: the level stance found, the loop measured, and again, until the
-    /// loop stands still (the stance depends on the tension a little, through the pads).
-    pub(super) fn set_belts_at_rest_on_level_ground(
-        &mut self,
-        vehicle: &VehicleParams,
-        settings: &StepSettings,
-    ) -> Result<(), VehicleError> {
+impl BeltsAtRest {
+    /// The level stance found, the loop measured, and again, until the loop stands still (the
+    /// stance depends on the tension a little, through the pads).
+    pub fn on_level_ground(vehicle: &VehicleParams, settings: &StepSettings) -> Result<Self, VehicleError> {
         let flat = terrain::Profile::flat(vehicle.track.gauge, 20.0);
         let smooth = StepSettings { shoe_excitation: false, ..*settings };
         let mut level = Model::new(vehicle, flat, Manoeuvre::constant(0.0), &[], &smooth)?;
@@ -62,10 +52,30 @@ impl Model {
                 break;
             }
         }
-        for (belt, level) in self.belts.sides.iter_mut().zip(&level.belts.sides) {
-            belt.rest_offset = level.rest_offset;
+        Ok(Self { rest_offsets: level.belts.sides.each_ref().map(|belt| belt.rest_offset) })
+    }
+}
+
+impl Model {
+    /// Sets the static stability angles from the equilibrium `st` (with `rates` evaluated there):
+    /// the centre of mass `h` above the mean ground under the road wheels, tilted by atan(½ gauge / h)
+    /// in roll or atan(lever / h) in pitch (lever: the centre of mass to the nearer of the front
+    /// and rear hull wheels) it stands over the track's edge, beyond which the vehicle falls over.
+    pub(super) fn set_stability_angles(&mut self, st: &State, rates: &Rates) {
+        let n = self.n();
+        let ground = rates.ground_z[..n].iter().sum::<f64>() / n as f64;
+        let h = (st.pos.z - ground).max(1e-3);
+        let (front, rear) = (self.hull_wheels[0].point.x, self.hull_wheels[2].point.x);
+        let lever = front.abs().min(rear.abs()).max(1e-3);
+        self.stability = [(0.5 * self.track.gauge / h).atan(), (lever / h).atan()];
+        self.sin_stability = self.stability.map(f64::sin);
+    }
+
+    /// Sets each belt's rest length to the one it has at rest on level ground ([`BeltsAtRest`]).
+    pub(super) fn set_belts_at_rest(&mut self, at_rest: &BeltsAtRest) {
+        for (belt, rest_offset) in self.belts.sides.iter_mut().zip(at_rest.rest_offsets) {
+            belt.rest_offset = rest_offset;
         }
-        Ok(())
     }
 
     /// Puts each free top run of `st` in its static sag under the hull's attitude and the belt's

@@ -56,6 +56,7 @@ use reference::Reference;
 pub(crate) use state::{Rates, State};
 
 pub use crate::drivetrain::{HEADING_GAIN, POSITION_GAIN, SPEED_GAIN, YAW_RATE_GAIN};
+pub use equilibrium::BeltsAtRest;
 pub use sample::{Sample, WheelSample};
 pub use settings::{Integrator, StepSettings, MAX_STEP, MIN_STEP};
 
@@ -99,6 +100,20 @@ impl Simulation {
         events: Vec<Event>,
         settings: StepSettings,
     ) -> Result<Simulation, VehicleError> {
+        Self::with_settings_at_rest(vehicle, terrain, manoeuvre, events, settings, None)
+    }
+
+    /// [`Self::with_settings`] with the belts' rest on level ground already found, when `at_rest`
+    /// is given: [`BeltsAtRest::on_level_ground`] of the same vehicle and settings, found while the
+    /// course was being made (its error, if it had one, comes where finding it here would have).
+    pub fn with_settings_at_rest(
+        vehicle: VehicleParams,
+        terrain: terrain::Profile,
+        manoeuvre: Manoeuvre,
+        events: Vec<Event>,
+        settings: StepSettings,
+        at_rest: Option<Result<BeltsAtRest, VehicleError>>,
+    ) -> Result<Simulation, VehicleError> {
         let dt = settings.dt;
         if !dt.is_finite() || dt <= 0.0 {
             return Err(VehicleError::InvalidStep { dt, reason: "must be positive and finite".into() });
@@ -118,7 +133,11 @@ impl Simulation {
             });
         }
         let mut model = Model::new(&vehicle, terrain, manoeuvre, &events, &settings)?;
-        model.set_belts_at_rest_on_level_ground(&vehicle, &settings)?;
+        let at_rest = match at_rest {
+            Some(found) => found?,
+            None => BeltsAtRest::on_level_ground(&vehicle, &settings)?,
+        };
+        model.set_belts_at_rest(&at_rest);
         let (state, mut arms) = model.equilibrium()?;
         model.road_wheels.set_equilibrium_angles(&arms.theta);
         let mut rates = Rates::default();
