@@ -288,7 +288,7 @@ impl Meta {
 
 /// The run's rows thinned to at most [`MAX_FRAME_RATE`]: every `stride`-th row, plus the
 /// envelope of `driver_az` over each frame so the plot keeps the peaks the thinning skips.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Frames {
     stride: usize,
     /// (name in the page, column index in a row)

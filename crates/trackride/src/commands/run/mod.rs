@@ -147,9 +147,13 @@ fn simulate_keeping(
     kept_values: u64,
 ) -> Result<Value> {
     let timing = session.timing();
-    let mut writer = Timeseries::create(out, format, session.columns())?;
-    let mut kept = KeptRows::new(session.columns(), timing.rows, kept_values);
-    let mut plots = PlotRecorder::new(session.columns(), timing.rows, kept.0.is_some());
+    let kept = KeptRows::new(session.columns(), timing.rows, kept_values);
+    let plots = PlotRecorder::new(session.columns(), timing.rows, kept.0.is_some());
+    let frames = match &mut view {
+        View::Record(frames) | View::Draw(frames) => Some(std::mem::take(&mut **frames)),
+        View::Skip => None,
+    };
+    let mut writer = Timeseries::create(out, format, session.columns(), OnWriter { kept, plots, frames })?;
 
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
@@ -162,14 +166,11 @@ fn simulate_keeping(
         }
         None => {}
     };
-    let recorded = {
-        let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut writer, &mut plots, &mut kept];
-        match &mut view {
-            View::Record(frames) | View::Draw(frames) => sinks.push(&mut **frames),
-            View::Skip => {}
-        }
-        session.run_recorded(&mut sinks, &mut progress)?
-    };
+    let recorded = session.run_recorded(&mut [&mut writer as &mut dyn SampleSink], &mut progress)?;
+    let OnWriter { kept, plots, frames } = writer.rows_done()?;
+    if let (Some(frames), View::Record(slot) | View::Draw(slot)) = (frames, &mut view) {
+        **slot = frames;
+    }
     let drawn = match view {
         View::Draw(frames) => Some(&*frames),
         View::Record(_) | View::Skip => None,
@@ -269,14 +270,32 @@ impl KeptRows {
     }
 }
 
-impl SampleSink for KeptRows {
-    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+impl KeptRows {
+    fn push_row(&mut self, row: &[f64]) {
         if let Some((read, kept)) = &mut self.0 {
             for (&j, column) in read.iter().zip(&mut kept.columns) {
                 column.push(row[j]);
             }
         }
-        Ok(())
+    }
+}
+
+/// What takes the rows on the timeseries writer's thread ([`outputs::Riders`]): the rows kept for
+/// the plots and the report, the plots' own envelopes when the rows are not kept, the view's
+/// frames.
+struct OnWriter {
+    kept: KeptRows,
+    plots: PlotRecorder,
+    frames: Option<crate::view::Frames>,
+}
+
+impl outputs::Riders for OnWriter {
+    fn push_row(&mut self, row: &[f64]) {
+        self.kept.push_row(row);
+        self.plots.push_row(row);
+        if let Some(frames) = &mut self.frames {
+            frames.push_row(row);
+        }
     }
 }
 

@@ -68,22 +68,36 @@ impl RowFile for crate::parquet::ParquetTimeseriesWriter {
     }
 }
 
+/// Sinks fed on the timeseries writer's thread rather than the stepping one: every row, in order
+/// (whichever thread made its text), handed back by [`Timeseries::rows_done`]. What the plots, the
+/// report and the view keep of the rows costs the stepping thread nothing then.
+pub trait Riders: Send + 'static {
+    fn push_row(&mut self, row: &[f64]);
+}
+
+impl Riders for () {
+    fn push_row(&mut self, _row: &[f64]) {}
+}
+
 /// The timeseries file of a run, written on a thread of its own: the rows go over in batches
 /// through a bounded queue, so the text (or the columns) are made on the other core while the
-/// model steps. The batches go round a fixed set of buffers (the writer hands each back once
-/// written), so the stepping loop allocates nothing, and a writer that falls behind holds the
-/// model back instead of filling memory. A CSV writer that falls behind has the text of the next
-/// batch made here instead (a batch's text costs about what stepping it does), so neither core
-/// waits for the other, whichever of the two is the faster; the file is the same bytes.
-pub struct Timeseries {
+/// model steps, and the [`Riders`] take the rows there too. The batches go round a fixed set of
+/// buffers (the writer hands each back once written), so the stepping loop allocates nothing,
+/// and a writer that falls behind holds the model back instead of filling memory. A CSV writer
+/// that falls behind has the text of the next batch made here instead (a batch's text costs
+/// about what stepping it does), so neither core waits for the other, whichever of the two is
+/// the faster; the file is the same bytes.
+pub struct Timeseries<R: Riders = ()> {
     width: usize,
     /// Rows not yet handed to the writer, row after row.
     batch: Vec<f64>,
     to_writer: Option<SyncSender<ToWriter>>,
     written: Receiver<Vec<f64>>,
     writer: Option<JoinHandle<Result<()>>>,
-    /// For a CSV file: the lines, and the text buffers the writer hands back once written.
-    text_here: Option<(RowText, Receiver<Vec<u8>>)>,
+    /// For a CSV file: the lines, and the text buffers the writer hands back once written, each
+    /// with a batch buffer to go on with in place of the one whose text it holds.
+    text_here: Option<(RowText, Receiver<(Vec<u8>, Vec<f64>)>)>,
+    riders_back: Receiver<R>,
     /// Batches whose text was made on this thread.
     batches_made_here: usize,
 }
@@ -91,8 +105,10 @@ pub struct Timeseries {
 /// What the writer thread is handed.
 enum ToWriter {
     Rows(Vec<f64>),
-    /// Rows already made text, the lines end to end.
-    Text(Vec<u8>),
+    /// Rows already made text, the lines end to end, and the rows themselves, for the riders.
+    Text(Vec<u8>, Vec<f64>),
+    /// Every row has been handed over: the riders come back.
+    RowsDone,
     /// The run is complete: finish the file and move it into place. A writer whose queue closes
     /// without this drops its file, temporary and all.
     Commit,
@@ -107,9 +123,10 @@ const BATCHES: usize = 3;
 /// Text buffers in circulation, each a batch's lines: one being filled, one queued or written.
 const TEXTS: usize = 2;
 
-impl Timeseries {
-    /// The run's timeseries in `format` under `out`, with a header of `columns`.
-    pub fn create(out: &Path, format: Format, columns: &[String]) -> Result<Self> {
+impl<R: Riders> Timeseries<R> {
+    /// The run's timeseries in `format` under `out`, with a header of `columns`, and `riders` fed
+    /// every row beside it.
+    pub fn create(out: &Path, format: Format, columns: &[String], riders: R) -> Result<Self> {
         let file: Box<dyn RowFile> = match format {
             Format::Csv => Box::new(CsvRows::create(&out.join("timeseries.csv"), columns)?),
             Format::Parquet => Box::new(crate::parquet::ParquetTimeseriesWriter::create(
@@ -117,23 +134,26 @@ impl Timeseries {
                 columns,
             )?),
         };
-        Self::on_thread(file, columns.len(), format == Format::Csv)
+        Self::on_thread(file, columns.len(), format == Format::Csv, riders)
     }
 
-    fn on_thread(mut file: Box<dyn RowFile>, width: usize, is_text: bool) -> Result<Self> {
-        let (to_writer, queued) = sync_channel::<ToWriter>(BATCHES + TEXTS + 1);
+    fn on_thread(mut file: Box<dyn RowFile>, width: usize, is_text: bool, riders: R) -> Result<Self> {
+        let batch = || Vec::with_capacity(BATCH_ROWS * width);
+        let (to_writer, queued) = sync_channel::<ToWriter>(BATCHES + TEXTS + 2);
         let (hand_back, written) = sync_channel::<Vec<f64>>(BATCHES);
         for _ in 1..BATCHES {
-            hand_back.send(Vec::with_capacity(BATCH_ROWS * width)).expect("the receiver is alive");
+            hand_back.send(batch()).expect("the receiver is alive");
         }
-        let (text_back, texts_written) = sync_channel::<Vec<u8>>(TEXTS);
+        let (text_back, texts_written) = sync_channel::<(Vec<u8>, Vec<f64>)>(TEXTS);
         let text_here = is_text.then(|| {
             for _ in 0..TEXTS {
                 let room = BATCH_ROWS * RowText::longest_line(width);
-                text_back.send(Vec::with_capacity(room)).expect("the receiver is alive");
+                text_back.send((Vec::with_capacity(room), batch())).expect("the receiver is alive");
             }
             (RowText::new(width), texts_written)
         });
+        let (riders_done, riders_back) = sync_channel::<R>(1);
+        let mut riders = Some(riders);
         let writer = std::thread::Builder::new()
             .name("timeseries".into())
             .spawn(move || -> Result<()> {
@@ -142,15 +162,27 @@ impl Timeseries {
                         ToWriter::Rows(mut batch) => {
                             for row in batch.chunks_exact(width) {
                                 file.write_row(row)?;
+                                if let Some(riders) = &mut riders {
+                                    riders.push_row(row);
+                                }
                             }
                             batch.clear();
                             // the run may have ended (an error) and stopped taking buffers back
                             let _ = hand_back.send(batch);
                         }
-                        ToWriter::Text(mut text) => {
+                        ToWriter::Text(mut text, mut rows) => {
                             file.write_text(&text)?;
+                            if let Some(riders) = &mut riders {
+                                rows.chunks_exact(width).for_each(|row| riders.push_row(row));
+                            }
                             text.clear();
-                            let _ = text_back.send(text);
+                            rows.clear();
+                            let _ = text_back.send((text, rows));
+                        }
+                        ToWriter::RowsDone => {
+                            if let Some(riders) = riders.take() {
+                                let _ = riders_done.send(riders);
+                            }
                         }
                         ToWriter::Commit => return file.commit(),
                     }
@@ -160,11 +192,12 @@ impl Timeseries {
             .context("starting the timeseries writer")?;
         Ok(Self {
             width,
-            batch: Vec::with_capacity(BATCH_ROWS * width),
+            batch: batch(),
             to_writer: Some(to_writer),
             written,
             writer: Some(writer),
             text_here,
+            riders_back,
             batches_made_here: 0,
         })
     }
@@ -187,13 +220,13 @@ impl Timeseries {
             _ => None,
         };
         let delivered = match (&self.to_writer, free, text, &mut self.text_here) {
-            (Some(to_writer), None, Some(mut text), Some((lines, _))) => {
+            (Some(to_writer), None, Some((mut text, spare)), Some((lines, _))) => {
                 for row in self.batch.chunks_exact(self.width) {
                     text.extend_from_slice(lines.of(row));
                 }
-                self.batch.clear();
+                let rows = std::mem::replace(&mut self.batch, spare);
                 self.batches_made_here += 1;
-                to_writer.send(ToWriter::Text(text)).is_ok()
+                to_writer.send(ToWriter::Text(text, rows)).is_ok()
             }
             (Some(to_writer), free, _, _) => match free.map_or_else(|| self.written.recv(), Ok) {
                 Ok(empty) => {
@@ -207,8 +240,29 @@ impl Timeseries {
         if delivered {
             Ok(())
         } else {
-            // the writer stopped: its error says why
-            Err(self.finish(false).err().unwrap_or_else(|| anyhow!("the timeseries writer stopped")))
+            Err(self.stopped())
+        }
+    }
+
+    /// The writer's error, once it has stopped (it says why).
+    fn stopped(&mut self) -> anyhow::Error {
+        self.finish(false).err().unwrap_or_else(|| anyhow!("the timeseries writer stopped"))
+    }
+
+    /// Hands over the rows left and waits for the writer to have taken every row: the riders,
+    /// back. The file is not yet in place ([`Self::commit`]).
+    pub fn rows_done(&mut self) -> Result<R> {
+        let handed = match &self.to_writer {
+            Some(to_writer) => {
+                let last = std::mem::take(&mut self.batch);
+                (last.is_empty() || to_writer.send(ToWriter::Rows(last)).is_ok())
+                    && to_writer.send(ToWriter::RowsDone).is_ok()
+            }
+            None => false,
+        };
+        match (handed, self.riders_back.recv()) {
+            (true, Ok(riders)) => Ok(riders),
+            _ => Err(self.stopped()),
         }
     }
 
@@ -232,7 +286,7 @@ impl Timeseries {
     }
 }
 
-impl Drop for Timeseries {
+impl<R: Riders> Drop for Timeseries<R> {
     /// Uncommitted (a failed run), the writer is waited for so that its temporary file is gone
     /// before the process ends.
     fn drop(&mut self) {
@@ -294,21 +348,20 @@ pub enum Format {
     Parquet,
 }
 
-impl SampleSink for Timeseries {
+impl<R: Riders> SampleSink for Timeseries<R> {
     fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
         self.write_row(row).map_err(|e| format!("{e:#}"))
     }
 }
 
-impl SampleSink for PlotRecorder {
-    fn push_row(&mut self, row: &[f64]) -> std::result::Result<(), String> {
+impl PlotRecorder {
+    pub fn push_row(&mut self, row: &[f64]) {
         if let Some(streamed) = &mut self.streamed {
             let t = row[0];
             for (&j, env) in self.plotted.iter().zip(streamed) {
                 env.push(t, row[j]);
             }
         }
-        Ok(())
     }
 }
 
@@ -466,10 +519,20 @@ mod tests {
         }
     }
 
+    /// Every row a rider is given, in order.
+    #[derive(Default)]
+    struct Taken(Vec<Vec<f64>>);
+
+    impl Riders for Taken {
+        fn push_row(&mut self, row: &[f64]) {
+            self.0.push(row.to_vec());
+        }
+    }
+
     /// With the writer held on its first batch, the second goes to its queue and this thread makes
     /// the text of the third and fourth (both text buffers); the file is the header and every
     /// row's line in order, as one thread writing them all makes it (the lines' own text is held
-    /// to the standard library's by `number`'s tests).
+    /// to the standard library's by `number`'s tests), and the riders took every row in order.
     #[test]
     fn a_writer_behind_has_batches_made_text_here_and_the_file_keeps_its_rows_in_order() {
         let dir = tempfile::tempdir().unwrap();
@@ -486,8 +549,8 @@ mod tests {
         let path = dir.path().join("timeseries.csv");
         let (open, gate) = channel();
         let csv = CsvRows::create(&path, &columns).unwrap();
-        let mut timeseries =
-            Timeseries::on_thread(Box::new(Gated { csv, gate: Some(gate) }), width, true).unwrap();
+        let gated = Box::new(Gated { csv, gate: Some(gate) });
+        let mut timeseries = Timeseries::on_thread(gated, width, true, Taken::default()).unwrap();
         let held = 4 * BATCH_ROWS;
         for row in &rows[..held] {
             timeseries.write_row(row).unwrap();
@@ -497,7 +560,10 @@ mod tests {
         for row in &rows[held..] {
             timeseries.write_row(row).unwrap();
         }
+        let taken = timeseries.rows_done().unwrap();
+        assert!(!path.exists(), "the file is in place only once committed");
         timeseries.commit().unwrap();
+        assert!(taken.0 == rows, "the riders took {} rows, not every row in order", taken.0.len());
 
         let mut expected = columns.join(",") + "\n";
         let mut lines = RowText::new(width);
