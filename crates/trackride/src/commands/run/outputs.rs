@@ -96,11 +96,15 @@ pub struct Timeseries<R: Riders = ()> {
     writer: Option<JoinHandle<Result<()>>>,
     /// For a CSV file: the lines, and the text buffers the writer hands back once written, each
     /// with a batch buffer to go on with in place of the one whose text it holds.
-    text_here: Option<(RowText, Receiver<(Vec<u8>, Vec<f64>)>)>,
+    text_here: Option<(RowText, Receiver<TextAndRows>)>,
     riders_back: Receiver<R>,
     /// Batches whose text was made on this thread.
     batches_made_here: usize,
 }
+
+/// A batch's text and, beside it, a buffer of rows: what the stepping thread takes when it makes
+/// a batch's text itself.
+type TextAndRows = (Vec<u8>, Vec<f64>);
 
 /// What the writer thread is handed.
 enum ToWriter {
@@ -144,7 +148,7 @@ impl<R: Riders> Timeseries<R> {
         for _ in 1..BATCHES {
             hand_back.send(batch()).expect("the receiver is alive");
         }
-        let (text_back, texts_written) = sync_channel::<(Vec<u8>, Vec<f64>)>(TEXTS);
+        let (text_back, texts_written) = sync_channel::<TextAndRows>(TEXTS);
         let text_here = is_text.then(|| {
             for _ in 0..TEXTS {
                 let room = BATCH_ROWS * RowText::longest_line(width);
