@@ -260,6 +260,14 @@ impl KeptRows {
         }))
     }
 
+    fn push_row(&mut self, row: &[f64]) {
+        if let Some((read, kept)) = &mut self.0 {
+            for (&j, column) in read.iter().zip(&mut kept.columns) {
+                column.push(row[j]);
+            }
+        }
+    }
+
     fn into_table(self, headers: &[String]) -> Result<Option<crate::table::Table>> {
         self.0
             .map(|(read, kept)| {
@@ -267,16 +275,6 @@ impl KeptRows {
                 crate::table::Table::from_columns("timeseries", headers, kept.columns)
             })
             .transpose()
-    }
-}
-
-impl KeptRows {
-    fn push_row(&mut self, row: &[f64]) {
-        if let Some((read, kept)) = &mut self.0 {
-            for (&j, column) in read.iter().zip(&mut kept.columns) {
-                column.push(row[j]);
-            }
-        }
     }
 }
 
