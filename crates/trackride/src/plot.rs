@@ -645,8 +645,8 @@ mod tests {
             [99, 100, 9_999, 10_000, 999_999_999, 1_000_000_000, i32::MAX].into_iter().flat_map(|v| [v, -v]);
         for v in (-20_000..=20_000).chain(edges).chain([i32::MIN]) {
             let mut text = b"0,0 ".to_vec();
-            push_point(&mut text, (v, -v / 3));
-            assert_eq!(text, format!("0,0 {v},{} ", -v / 3).as_bytes());
+            push_point(&mut text, (v, v / -3));
+            assert_eq!(text, format!("0,0 {v},{} ", v / -3).as_bytes());
             let mut digits = [0u8; 11];
             let at = integer_text(&mut digits, v);
             assert_eq!(&digits[at..], v.to_string().as_bytes());
