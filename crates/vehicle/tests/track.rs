@@ -556,6 +556,6 @@ fn belts_found_at_rest_beforehand_build_the_same_simulation() {
     assert_eq!(here.track_tension(), beforehand.track_tension());
 
     let refused = VehicleError::InvalidParameter { field: "tensioner.preload".into(), reason: "test".into() };
-    let err = build(Some(Err(refused))).err().expect("the error found beforehand");
+    let Err(err) = build(Some(Err(refused))) else { panic!("the error found beforehand was lost") };
     assert!(err.to_string().contains("tensioner.preload"), "{err}");
 }
