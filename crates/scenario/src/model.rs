@@ -66,8 +66,7 @@ fn course_and_belts_at_rest(
     params: &VehicleParams,
 ) -> Result<(crate::course::Course, Option<std::result::Result<BeltsAtRest, VehicleError>>)> {
     let settings = step_settings(&loaded.scenario);
-    let step_taken = (vehicle::MIN_STEP..=vehicle::MAX_STEP).contains(&settings.dt);
-    if !step_taken || std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+    if settings.check_step().is_err() || std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
         return Ok((crate::course::course(loaded, params.track.gauge)?, None));
     }
     std::thread::scope(|scope| {

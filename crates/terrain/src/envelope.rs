@@ -215,12 +215,8 @@ impl InnerPieces<'_> {
     #[inline(always)]
     fn piece_max(&self, i: usize) -> Option<(f64, f64)> {
         let (a, b) = (self.x[i], self.x[i + 1]);
-        if b - a <= 1e-12 {
-            return None;
-        }
-        let x = (self.s + self.shift[i]).clamp(a, b);
-        let u = x - self.s;
-        Some((self.z[i] + self.slope[i] * (x - a) + (self.radius * self.radius - u * u).max(0.0).sqrt(), x))
+        (b - a > 1e-12)
+            .then(|| piece_top(self.s, self.radius, (a, b), self.z[i], self.slope[i], self.shift[i]))
     }
 
     /// [`Self::highest`] on the lanes `L`, the pieces past the last four one by one.
@@ -265,6 +261,16 @@ impl numerics::lanes::LaneWork for &InnerPieces<'_> {
     fn run<L: numerics::lanes::Lanes>(self, token: L::Token) -> Self::Output {
         self.highest_on::<L>(token)
     }
+}
+
+/// The highest of ground plus circle on the linear piece from `a` to `b` (height `za` at `a`, slope
+/// `m`, the circle of `radius` centred above `s` resting `shift` ahead of its centre on it): the
+/// height and where it is. The law the lanes of [`InnerPieces::highest_on`] take too.
+#[inline(always)]
+fn piece_top(s: f64, radius: f64, (a, b): (f64, f64), za: f64, m: f64, shift: f64) -> (f64, f64) {
+    let x = (s + shift).clamp(a, b);
+    let u = x - s;
+    (za + m * (x - a) + (radius * radius - u * u).max(0.0).sqrt(), x)
 }
 
 /// m, how far ahead of its centre a circle of `radius` rests on a line of slope `m` (1): where the
@@ -366,20 +372,15 @@ impl<'a> Ground<'a> {
         let (s0, ds) = (t.start(), t.spacing());
         let linear = |x: f64| t.elevation(x);
         let (lo, hi) = (s - radius, s + radius);
-        let circle = |x: f64| (radius * radius - (x - s) * (x - s)).max(0.0).sqrt();
-        let consider = |best: &mut (f64, f64), a: f64, za: f64, m: f64, shift: f64, b: f64| {
-            let x = (s + shift).clamp(a, b);
-            let value = za + m * (x - a) + circle(x);
-            if value > best.0 {
-                *best = (value, x);
-            }
-        };
         let piece = |best: &mut (f64, f64), a: f64, za: f64, b: f64, zb: f64| {
             if b - a <= 1e-12 {
                 return;
             }
             let m = (zb - za) / (b - a);
-            consider(best, a, za, m, resting_offset(m, radius), b);
+            let (value, x) = piece_top(s, radius, (a, b), za, m, resting_offset(m, radius));
+            if value > best.0 {
+                *best = (value, x);
+            }
         };
         let mut best = (f64::NEG_INFINITY, s);
         // the samples strictly inside the window: from the first whose index is not below lo's
@@ -619,13 +620,8 @@ mod tests {
             best
         };
         let bits = |found: Option<(f64, f64)>| found.map(|(v, x)| (v.to_bits(), x.to_bits()));
-        let mut state = 0x853c_49e6_748f_ea9bu64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0x853c_49e6_748f_ea9bu64);
+        let mut next = || rand::Rng::random::<u64>(&mut rng);
         for len in 0..19 {
             for case in 0..60 {
                 let x: Vec<f64> = (0..=len)

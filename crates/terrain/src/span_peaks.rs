@@ -343,13 +343,8 @@ mod tests {
         };
         let bits = |found: Option<(usize, f64)>| found.map(|(i, v)| (i, v.to_bits()));
         let pool = [f64::NAN, NOT_ABOVE, 0.0, -1.0, 0.5, 0.5, 2.0, 2.0, 3.0, f64::INFINITY];
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0x2545_f491_4f6c_dd1du64);
+        let mut next = || rand::Rng::random::<u64>(&mut rng);
         for len in 0..40 {
             for case in 0..200 {
                 let under: Vec<f64> = (0..len).map(|_| pool[(next() % pool.len() as u64) as usize]).collect();

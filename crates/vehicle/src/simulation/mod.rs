@@ -114,24 +114,8 @@ impl Simulation {
         settings: StepSettings,
         at_rest: Option<Result<BeltsAtRest, VehicleError>>,
     ) -> Result<Simulation, VehicleError> {
+        settings.check_step()?;
         let dt = settings.dt;
-        if !dt.is_finite() || dt <= 0.0 {
-            return Err(VehicleError::InvalidStep { dt, reason: "must be positive and finite".into() });
-        }
-        if dt > settings::MAX_STEP {
-            return Err(VehicleError::InvalidStep {
-                dt,
-                reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
-            });
-        }
-        if dt < settings::MIN_STEP {
-            return Err(VehicleError::InvalidStep {
-                dt,
-                reason: "below 1e-5 s (10 µs) a step resolves nothing more (the step-size study's \
-                         reference is 1e-4 s) and a second of ride takes over 100 000 steps; use 1e-3"
-                    .into(),
-            });
-        }
         let mut model = Model::new(&vehicle, terrain, manoeuvre, &events, &settings)?;
         let at_rest = match at_rest {
             Some(found) => found?,

@@ -1,6 +1,8 @@
 //! How a run is stepped: the time step, the integration scheme and the switches that change what
 //! a step computes, in one struct ([`StepSettings`]) as the simulation's builders take it.
 
+use crate::error::VehicleError;
+
 /// s, the largest time step the model takes: above it the wheel-hop modes (≈ 20–30 Hz) are not
 /// resolved.
 pub const MAX_STEP: f64 = 5e-3;
@@ -44,5 +46,29 @@ impl StepSettings {
             shoe_excitation: true,
             ground_run_contact: true,
         }
+    }
+
+    /// The step the simulation's builders refuse, and why: not positive and finite, above
+    /// [`MAX_STEP`] or below [`MIN_STEP`].
+    pub fn check_step(&self) -> Result<(), VehicleError> {
+        let dt = self.dt;
+        if !dt.is_finite() || dt <= 0.0 {
+            return Err(VehicleError::InvalidStep { dt, reason: "must be positive and finite".into() });
+        }
+        if dt > MAX_STEP {
+            return Err(VehicleError::InvalidStep {
+                dt,
+                reason: "above 5 ms the wheel-hop modes (≈ 20–30 Hz) are not resolved; use 1e-3".into(),
+            });
+        }
+        if dt < MIN_STEP {
+            return Err(VehicleError::InvalidStep {
+                dt,
+                reason: "below 1e-5 s (10 µs) a step resolves nothing more (the step-size study's \
+                         reference is 1e-4 s) and a second of ride takes over 100 000 steps; use 1e-3"
+                    .into(),
+            });
+        }
+        Ok(())
     }
 }
